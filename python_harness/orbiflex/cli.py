@@ -10,6 +10,7 @@
     orbiflex equilibrium CONFIG
     orbiflex study NAME [--out DIR] [--orbits N]
     orbiflex study --list
+    orbiflex sweep SPEC.yaml [--out DIR] [--workers N | --scheduler ADDRESS | --serial] [--no-progress]
 
 ``CONFIG`` is a YAML configuration (built first into ``build/fmus/``) or an
 ``.fmu`` file.  Every :class:`~orbiflex.errors.OrbiflexError` is reported as
@@ -58,7 +59,7 @@ def main(argv=None):
 
 
 def _parser():
-    """The argument parser with its five subcommands."""
+    """The argument parser with its subcommands."""
     parser = argparse.ArgumentParser(
         prog="orbiflex", description="Dynamics of orbiting flexible spacecraft as FMI 2.0 FMUs (Ng 1992).")
     commands = parser.add_subparsers(dest="command_name", required=True, metavar="COMMAND")
@@ -101,6 +102,18 @@ def _parser():
     study.add_argument("--orbits", type=float, metavar="N",
                        help="run every case for N orbits instead of the thesis's run lengths")
     study.set_defaults(command=_study)
+
+    sweep = commands.add_parser("sweep", help="co-design sweep: closed-loop metrics over gains and plant parameters")
+    sweep.add_argument("spec", metavar="SPEC.yaml", help="sweep spec (format: orbiflex.sweep)")
+    sweep.add_argument("--out", metavar="DIR", help="output directory (default out/sweeps/<spec name>); "
+                       "a rerun into it computes only the missing and failed points")
+    where = sweep.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, metavar="N", help="worker processes of the local Dask cluster "
+                       "(default: the cores)")
+    where.add_argument("--scheduler", metavar="ADDRESS", help="run on an existing Dask cluster (tcp://host:8786)")
+    where.add_argument("--serial", action="store_true", help="run the points in this process, without Dask")
+    sweep.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
+    sweep.set_defaults(command=_sweep)
     return parser
 
 
@@ -183,6 +196,24 @@ def _equilibrium(arguments):
     for name, value in equilibrium["modal"].items():
         lines.append(f"  {name.ljust(width)}  {1e3 * value:+.6g} mm")
     print("\n".join(lines))
+
+
+def _sweep(arguments):
+    """``orbiflex sweep``: run or resume the sweep, print its table and the files written.
+
+    Exits with status 1 (after writing everything) when a point failed; a rerun retries it.
+    """
+    from .sweep import SweepError, run_sweep
+
+    report = run_sweep(arguments.spec, out_dir=arguments.out, workers=arguments.workers,
+                       scheduler=arguments.scheduler, serial=arguments.serial, progress=arguments.progress)
+    print(report.table.read_text(encoding="utf-8"))
+    print(f"{report.computed} point(s) computed, {len(report.rows) - report.computed} kept from an earlier run")
+    for path in report.files:
+        print(f"wrote {path}")
+    if report.failed:
+        raise SweepError(f"{len(report.failed)} of {len(report.rows)} point(s) failed (see {report.table}); "
+                         "rerun to retry them")
 
 
 def _study(arguments):
