@@ -95,7 +95,7 @@ from .simulate import continuous_state_names, load_model_description, output_nam
 import matplotlib.pyplot as plt  # noqa: E402,I001  (after .plots has chosen the Agg backend)
 
 __all__ = ["Axis", "SweepError", "SweepReport", "SweepSpec", "controller_from_spec", "evaluate_point",
-           "load_sweep_spec", "point_metrics", "run_sweep"]
+           "load_sweep_spec", "metric_columns", "point_metrics", "run_sweep"]
 
 #: Controller types and, for each, its numeric settings (all required, in the controller mapping or
 #: as a grid axis) with their lower bounds (a setting must be a finite number > its bound).
@@ -828,8 +828,7 @@ def _write_table(path, rows, spec, plan):
     """The current grid's rows as a Markdown table (4 significant digits)."""
     from .studies import _markdown_cell
 
-    header = [f"{axis.name} [{axis.unit}]" if axis.unit else axis.name for axis in spec.axes] + plan.columns() \
-        + ["status"]
+    header = [_label(axis) for axis in spec.axes] + plan.columns() + ["status"]
     lines = [f"# Sweep {spec.path.stem}: {spec.description}".rstrip(": "), "",
              f"{spec.config}, {spec.duration_orbits:g} orbit(s), controller {spec.controller['type']}, "
              f"settling band {spec.settling[0]} {spec.settling[1]:g}", "",
@@ -851,7 +850,6 @@ def _plot(path, rows, spec, plan):
     nrows = math.ceil(count / ncols)
     figure, panels = plt.subplots(nrows, ncols, figsize=(4.2 * ncols, 3.2 * nrows), squeeze=False)
     first = spec.axes[0]
-    label = f"{first.name} [{first.unit}]" if first.unit else first.name
     for ax, column in zip(panels.flat, columns):
         values = np.array([row[column] for row in rows])
         if len(spec.axes) == 2:
@@ -864,7 +862,7 @@ def _plot(path, rows, spec, plan):
                 ax.plot(first.values, curve, "o-", label=name or None)
             if min(first.values) > 0 and max(first.values) >= 10 * min(first.values):
                 ax.set_xscale("log")
-            ax.set_xlabel(label)
+            ax.set_xlabel(_label(first))
             if len(spec.axes) > 2:
                 ax.legend(fontsize="x-small")
             ax.grid(True, alpha=0.3)
@@ -879,6 +877,11 @@ def _plot(path, rows, spec, plan):
     return path
 
 
+def _label(axis):
+    """An axis's name with its unit in brackets (none for a dimensionless one)."""
+    return f"{axis.name} [{axis.unit}]" if axis.unit else axis.name
+
+
 def _heat_map(figure, ax, grid, axes):
     """One metric over two axes (rows: the first axis), cells annotated on small grids (n/a: NaN)."""
     masked = np.ma.masked_invalid(grid)
@@ -887,9 +890,9 @@ def _heat_map(figure, ax, grid, axes):
         figure.colorbar(image, ax=ax)
     ax.set_yticks(range(len(axes[0].values)), [f"{v:.4g}" for v in axes[0].values])
     ax.set_xticks(range(len(axes[1].values)), [f"{v:.4g}" for v in axes[1].values], rotation=45)
-    ax.set_ylabel(axes[0].name, fontsize="small")
-    ax.set_xlabel(axes[1].name, fontsize="small")
+    ax.set_ylabel(_label(axes[0]), fontsize="small")
+    ax.set_xlabel(_label(axes[1]), fontsize="small")
     if grid.size <= _ANNOTATE_MAX_CELLS:
         for (i, j), value in np.ndenumerate(grid):
             ax.text(j, i, "n/a" if math.isnan(value) else f"{value:.3g}", ha="center", va="center",
-                    fontsize="x-small", color="white")
+                    fontsize="x-small", color="black", backgroundcolor=(1, 1, 1, 0.6))
