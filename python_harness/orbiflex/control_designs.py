@@ -55,7 +55,7 @@ def gains_from_orbit_units(kp_bar, kv_bar, orbital_rate):
     return np.asarray(kp_bar, dtype=float) * n**2, np.asarray(kv_bar, dtype=float) * n
 
 
-def flt_controller(*, kp, kv, q_desired=(0.0, 0.0, 0.0)):
+def flt_controller(*, kp, kv, q_desired=(0.0, 0.0, 0.0), switch_on_time=0.0):
     """Feedback-linearizing attitude controller, Eqs. 5.2 and 5.8.
 
     Parameters
@@ -64,9 +64,16 @@ def flt_controller(*, kp, kv, q_desired=(0.0, 0.0, 0.0)):
         Position gains (diagonal of K_p) for pitch, roll, yaw [s^-2].
     kv : float or array_like of 3
         Velocity gains (diagonal of K_v) [s^-1]. Critically damped: kv**2 = 4 kp (Eq. 5.5).
-    q_desired : array_like of 3, optional
-        Constant desired pitch, roll, yaw [rad]; desired rates and
-        accelerations are zero.
+    q_desired : array_like of 3 or callable, optional
+        The desired trajectory (q_r)_d of Eq. 5.2b. Three constant angles
+        (pitch, roll, yaw) [rad], whose desired rates and accelerations are
+        zero; or a callable ``q_desired(t) -> (q_d, q_d_dot, q_d_ddot)``
+        giving the desired angles [rad], rates [rad/s] and accelerations
+        [rad/s^2] at time t, each three values.
+    switch_on_time : float, optional
+        Time [s] the controller is turned on; before it every torque is
+        zero (thesis §5.5: the MSS controller is turned on half-way through
+        the maneuver, the error "purposely allowed to build up").
 
     Returns
     -------
@@ -77,25 +84,53 @@ def flt_controller(*, kp, kv, q_desired=(0.0, 0.0, 0.0)):
     Raises
     ------
     ValueError
-        If a gain or a desired angle is not finite, or a gain is negative.
+        If a gain, a desired angle or the switch-on time is not finite, a gain
+        or the switch-on time is negative; the returned controller raises it
+        when a desired trajectory callable returns anything but three finite
+        angles, rates and accelerations.
     """
     kp = _diagonal("kp", kp)
     kv = _diagonal("kv", kv)
-    q_desired = np.asarray(q_desired, dtype=float)
-    if q_desired.shape != (3,) or not np.all(np.isfinite(q_desired)):
-        raise ValueError(f"q_desired must be three finite angles in rad (got {q_desired!r})")
+    switch_on_time = float(switch_on_time)
+    if not (math.isfinite(switch_on_time) and switch_on_time >= 0):
+        raise ValueError(f"switch_on_time must be a finite time >= 0 in s (got {switch_on_time!r})")
+    if callable(q_desired):
+        trajectory = q_desired
+    else:
+        constant = np.asarray(q_desired, dtype=float)
+        if constant.shape != (3,) or not np.all(np.isfinite(constant)):
+            raise ValueError(f"q_desired must be three finite angles in rad or a callable (got {q_desired!r})")
+        at_rest = (constant, np.zeros(3), np.zeros(3))
+
+        def trajectory(t):
+            return at_rest
     indices = {}
 
+    def desired(t):
+        """(q_d, q_d_dot, q_d_ddot) at t, checked: three finite values each."""
+        raw = trajectory(t)
+        try:
+            values = np.asarray(raw, dtype=float)
+        except (TypeError, ValueError):
+            values = None
+        if values is None or values.shape != (3, 3) or not np.all(np.isfinite(values)):
+            raise ValueError(f"q_desired({t:.6g}) must return three finite (pitch, roll, yaw) triples: "
+                             f"angles, rates and accelerations (got {raw!r})")
+        return values
+
     def controller(t, x, plant):
+        if t < switch_on_time:
+            return dict.fromkeys(ATTITUDE_INPUTS, 0.0)
         key = id(plant)
         if key not in indices:
             names = plant.state_names
             indices[key] = ([names.index(a) for a in _ANGLES], [names.index(a + "_rate") for a in _ANGLES])
         angle, rate = indices[key]
         x = np.asarray(x, dtype=float)
-        v = kp * (q_desired - x[angle]) + kv * (0.0 - x[rate])   # Eq. 5.2b
+        q_d, q_d_dot, q_d_ddot = desired(t)
+        v = q_d_ddot + kv * (q_d_dot - x[rate]) + kp * (q_d - x[angle])   # Eq. 5.2b
         M, F = reduced_dynamics(plant, t, x)
-        Q = M @ v + F                                             # Eqs. 5.2a, 5.8
+        Q = M @ v + F                                                      # Eqs. 5.2a, 5.8
         return dict(zip(ATTITUDE_INPUTS, Q))
 
     return controller

@@ -1068,3 +1068,4 @@ def _microgravity_figure(workspace, *, case, result, omega, alpha, centre):
     workspace.save_figure(_figure(title=title, panels=panels, columns=3), stem=case.slug)
 
 from . import study_sfu  # noqa: E402,F401,I001  (registers sfu-deploy in STUDIES; imports this module back)
+from . import study_control  # noqa: E402,F401,I001  (registers insat2-flt and mss-control)
