@@ -76,6 +76,7 @@ import json
 import logging
 import math
 import os
+import shutil
 import tempfile
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -732,7 +733,9 @@ def _evaluate_with_dask(fmu, plan, points, *, workers, scheduler):
             client = stack.enter_context(Client(cluster))
         else:
             client = stack.enter_context(Client(scheduler))
-        payload = client.scatter(_FmuPayload.of(fmu), broadcast=True)
+        shipped = _FmuPayload.of(fmu)
+        payload = client.scatter(shipped, broadcast=True)
+        stack.callback(client.run, _remove_shipped, shipped.directory().name)
         futures = {client.submit(_evaluate_shipped, payload, plan, point, pure=False): point for point in points}
         for future in as_completed(futures):
             try:
@@ -755,15 +758,24 @@ class _FmuPayload:
         data = Path(path).read_bytes()
         return cls(name=Path(path).name, data=data, digest=hashlib.sha256(data).hexdigest()[:16])
 
+    def directory(self):
+        """Where a worker keeps its copy: a directory of this machine's temporary files."""
+        return Path(tempfile.gettempdir()) / f"orbiflex-sweep-{self.digest}"
+
     def path(self):
         """The FMU as a file on this machine (written once per content, atomically)."""
-        target = Path(tempfile.gettempdir()) / f"orbiflex-sweep-{self.digest}" / self.name
+        target = self.directory() / self.name
         if not target.exists():
             target.parent.mkdir(parents=True, exist_ok=True)
             partial = target.with_name(f"{self.name}.{os.getpid()}.partial")
             partial.write_bytes(self.data)
             partial.replace(target)
         return target
+
+
+def _remove_shipped(name):
+    """Remove a worker's copy of the shipped FMU (run on every worker when the sweep ends)."""
+    shutil.rmtree(Path(tempfile.gettempdir()) / name, ignore_errors=True)
 
 
 def _evaluate_shipped(payload, plan, point):
