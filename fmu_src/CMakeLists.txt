@@ -22,15 +22,26 @@ target_include_directories(orbiflex_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(orbiflex_model PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(orbiflex_model PRIVATE -Wall -Wextra)
 
-# One generic shared library for every spacecraft (it reads resources/spacecraft.json).
+# The FMU components: the spacecraft (plant) and the controllers (../controllers).
+set(CONTROLLERS ${CMAKE_CURRENT_SOURCE_DIR}/../controllers)
+add_library(orbiflex_components STATIC
+  component.cpp plant.cpp
+  ${CONTROLLERS}/controller.cpp ${CONTROLLERS}/feedback_linearization.cpp ${CONTROLLERS}/pd_attitude.cpp
+  ${CONTROLLERS}/controller_factory.cpp)
+target_include_directories(orbiflex_components PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CONTROLLERS})
+target_link_libraries(orbiflex_components PUBLIC orbiflex_model)
+target_compile_options(orbiflex_components PRIVATE -Wall -Wextra)
+
+# One generic shared library for every FMU: it reads resources/spacecraft.json,
+# or resources/controller.json for a controller.
 add_library(orbiflex_fmu SHARED fmi2_api.cpp)
 target_include_directories(orbiflex_fmu PRIVATE ${FMI2_HEADERS})
-target_link_libraries(orbiflex_fmu PRIVATE orbiflex_model)
+target_link_libraries(orbiflex_fmu PRIVATE orbiflex_components)
 target_compile_options(orbiflex_fmu PRIVATE -Wall -Wextra)
 set_target_properties(orbiflex_fmu PROPERTIES PREFIX "" OUTPUT_NAME "orbiflex" CXX_VISIBILITY_PRESET hidden)
 
 add_executable(orbiflex-describe tools/describe.cpp)
-target_link_libraries(orbiflex-describe PRIVATE orbiflex_model)
+target_link_libraries(orbiflex-describe PRIVATE orbiflex_components)
 
 # C++ checks of the physics (run by pytest through tests/test_cpp_core.py).
 add_executable(orbiflex-check ${CMAKE_CURRENT_SOURCE_DIR}/../tests/cpp/check_main.cpp)

@@ -32,6 +32,10 @@ UNITS = {
     "W": ({"kg": 1, "m": 2, "s": -3}, []),
     "kg.m2/s": ({"kg": 1, "m": 2, "s": -1}, []),
     "Hz": ({"s": -1}, []),
+    "1/s": ({"s": -1}, []),
+    "1/s2": ({"s": -2}, []),
+    "N.m/rad": ({"kg": 1, "m": 2, "s": -2, "rad": -1}, []),
+    "N.m.s/rad": ({"kg": 1, "m": 2, "s": -1, "rad": -1}, []),
     "ug": ({"m": 1, "s": -2, "factor": 9.80665e-6}, []),
     "ug/m": ({"s": -2, "factor": 9.80665e-6}, []),
 }
@@ -55,6 +59,8 @@ def _unit_definitions(used: set[str]) -> ET.Element:
 
 
 def _unknowns(parent: ET.Element, tag: str, variables: list[dict], key: str) -> None:
+    if not variables:
+        return  # the schema has no empty Outputs / Derivatives / InitialUnknowns
     group = ET.SubElement(parent, tag)
     for v in variables:
         deps = " ".join(str(d + 1) for d in sorted(set(v[key])))
@@ -78,7 +84,7 @@ def render(table: dict) -> str:
         "modelIdentifier": "orbiflex",
         "canGetAndSetFMUstate": "true",
         "canSerializeFMUstate": "true",
-        "providesDirectionalDerivative": "false",
+        "providesDirectionalDerivative": "true" if table.get("provides_directional_derivative") else "false",
         "canNotUseMemoryManagementFunctions": "true",
     })
     root.append(_unit_definitions({v["unit"] for v in variables if v["unit"]}))

@@ -62,6 +62,7 @@ class VariableTable {
 
 // The spacecraft number a parameter stands for.
 double& parameter(Spacecraft& sc, const Variable& v);
+inline double parameter(const Spacecraft& sc, const Variable& v) { return parameter(const_cast<Spacecraft&>(sc), v); }
 // An output's value from the last evaluation (data) at the state x.
 double outputValue(const Model& model, const Data& data, const Eigen::VectorXd& x, const Variable& v);
 

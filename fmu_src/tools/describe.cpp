@@ -1,40 +1,34 @@
-// orbiflex-describe SPACECRAFT.json: prints the variable table (the single
-// source of modelDescription.xml) as JSON, or the configuration error.
+// orbiflex-describe RESOURCE_DIRECTORY: prints the variable table of the FMU
+// component whose resources are there (spacecraft.json, and controller.json
+// for a controller) as JSON — the single source of modelDescription.xml — or
+// the configuration error.
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "../model/model.hpp"
-#include "../model/variables.hpp"
+#include "../component.hpp"
 
 int main(int argc, char** argv) {
   using namespace orbiflex;
   if (argc != 2) {
-    std::cerr << "usage: orbiflex-describe SPACECRAFT.json\n";
+    std::cerr << "usage: orbiflex-describe RESOURCE_DIRECTORY\n";
     return 2;
   }
   try {
-    const Model model(readSpacecraft(argv[1]));
-    const VariableTable table(model);
+    std::string directory = argv[1];
+    if (directory.back() != '/') directory += '/';
+    const auto component = makeComponent(directory);
+    const ComponentInfo info = component->info();
     nlohmann::json out;
-    out["name"] = model.spacecraft().name;
-    out["description"] = model.spacecraft().description;
-    out["period"] = model.spacecraft().orbit.period;
-    // Output interval of one period of the fastest uncoupled mode, so that an
-    // importer's step limit per interval (fmpy: 500) leaves room for tight tolerances.
-    double fastest = 0;  // rad/s
-    for (int k = 0; k < model.bodyCount(); ++k) {
-      const BodyModel& b = model.body(k);
-      for (int r = 0; r < b.modeCount(); ++r)
-        fastest = std::max(fastest, b.modalFrequency(r));
-    }
-    double interval = model.spacecraft().orbit.period / 1000.0;
-    if (fastest > 0) interval = std::min(interval, 2.0 * M_PI / fastest);
-    out["output_interval"] = interval;
-    out["coordinates"] = model.coordinateCount();
+    out["name"] = info.name;
+    out["description"] = info.description;
+    out["period"] = info.stopTime;
+    out["output_interval"] = info.outputInterval;
+    out["provides_directional_derivative"] = info.providesDirectionalDerivative;
+    out["states"] = component->stateCount();
     nlohmann::json vars = nlohmann::json::array();
-    for (std::size_t vr = 0; vr < table.all().size(); ++vr) {
-      const Variable& v = table.all()[vr];
+    for (std::size_t vr = 0; vr < component->variables().size(); ++vr) {
+      const Variable& v = component->variables()[vr];
       nlohmann::json j{{"vr", vr}, {"name", v.name}, {"description", v.description}, {"causality", v.causality},
                        {"variability", v.variability}, {"initial", v.initial}, {"unit", v.unit}};
       if (std::isfinite(v.start)) j["start"] = v.start;

@@ -56,15 +56,20 @@ def core_binary(name: str) -> Path:
     return path
 
 
-def variable_table(spacecraft_json: Path) -> dict:
-    """The variable table of a normalized configuration, from ``orbiflex-describe``."""
-    proc = subprocess.run([str(core_binary("orbiflex-describe")), str(spacecraft_json)], capture_output=True, text=True)
+def variable_table(resources: Path) -> dict:
+    """The variable table of an FMU's resources directory, from ``orbiflex-describe``.
+
+    The directory holds ``spacecraft.json`` (the normalized configuration) and,
+    for a controller FMU, ``controller.json``.
+    """
+    proc = subprocess.run([str(core_binary("orbiflex-describe")), str(resources)], capture_output=True, text=True)
     if proc.returncode != 0:
-        raise BuildError(f"{spacecraft_json}: {proc.stderr.strip()}")
+        raise BuildError(f"{resources}: {proc.stderr.strip()}")
     return json.loads(proc.stdout)
 
 
-def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None = None) -> Path:
+def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None = None, *,
+              controller: dict | None = None) -> Path:
     """Build ``OUTPUT`` (default ``build/fmus/<name>.fmu``) from a YAML configuration.
 
     Parameters
@@ -73,6 +78,10 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
         A spacecraft YAML file in the format of DESIGN §3.
     output : path-like, optional
         Where to write the FMU.
+    controller : dict, optional
+        Build a controller FMU for this spacecraft instead of the spacecraft
+        itself: the content of its ``resources/controller.json`` (see
+        :func:`orbiflex.controller_fmus.controller_resources`).
 
     Returns
     -------
@@ -85,14 +94,17 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
     output.parent.mkdir(parents=True, exist_ok=True)
     library = core_binary("orbiflex.so")
     with tempfile.TemporaryDirectory() as tmp:
-        spacecraft_json = Path(tmp) / "spacecraft.json"
-        write_normalized_json(cfg, spacecraft_json)
-        xml = render(variable_table(spacecraft_json))
+        resources = Path(tmp)
+        write_normalized_json(cfg, resources / "spacecraft.json")
+        if controller is not None:
+            (resources / "controller.json").write_text(json.dumps(controller, indent=1))
+        xml = render(variable_table(resources))
         partial = output.with_suffix(".fmu.partial")
         with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
             z.writestr("modelDescription.xml", xml)
             z.write(library, "binaries/linux64/orbiflex.so")
-            z.write(spacecraft_json, "resources/spacecraft.json")
+            for resource in sorted(resources.iterdir()):
+                z.write(resource, "resources/" + resource.name)
             z.write(config_path, "resources/" + Path(config_path).name)
         partial.replace(output)
     return output

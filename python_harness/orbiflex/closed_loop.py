@@ -14,6 +14,7 @@ feedback linearization of thesis §5.2-5.4 needs (see
 """
 from __future__ import annotations
 
+import contextlib
 import math
 
 import numpy as np
@@ -21,6 +22,7 @@ from scipy.integrate import solve_ivp
 
 from .errors import SimulationError
 from .fmu import PlantFunction
+from .loop_blocks import as_block
 
 __all__ = ["simulate_closed_loop", "reduced_dynamics", "REDUCED_MASS_NAMES", "REDUCED_FORCE_NAMES"]
 
@@ -62,16 +64,21 @@ def reduced_dynamics(plant, t, x):
 
 def simulate_closed_loop(fmu_path, controller, *, t_end, method="LSODA", rtol=1e-10, atol=None,
                          parameters=None, x0=None, sample_time=None, record=(), max_step=None):
-    """Integrate an orbiflex plant FMU under state feedback.
+    """Integrate an orbiflex plant FMU under feedback.
 
     Parameters
     ----------
     fmu_path : path-like
         The plant FMU (Model Exchange).
-    controller : callable
-        ``controller(t, x, plant) -> dict`` of input name to value (SI). It
-        may call :func:`reduced_dynamics` (or ``plant.derivatives`` followed
-        by ``plant.get``). Inputs it does not return are zero.
+    controller : controller or list of controllers
+        Each a Python callable ``controller(t, x, plant) -> dict`` of input
+        name to value (SI; it may call :func:`reduced_dynamics`), a
+        python-control system (``StateSpace``, ``TransferFunction``,
+        ``NonlinearIOSystem``; continuous or discrete), a
+        :class:`orbiflex.loop_blocks.LinearController` or a
+        :class:`orbiflex.loop_blocks.ControllerFmu` (see
+        :mod:`orbiflex.loop_blocks`). Plant inputs no controller sets are
+        zero; two controllers may not set the same input.
     t_end : float
         End time [s]; the run starts at t = 0.
     method : str, optional
@@ -84,14 +91,14 @@ def simulate_closed_loop(fmu_path, controller, *, t_end, method="LSODA", rtol=1e
     parameters : dict, optional
         FMU parameter values (SI) applied before initialization.
     x0 : array_like, optional
-        Initial state; default the FMU's initial state (from the configuration).
+        Initial plant state; default the FMU's initial state (from the configuration).
     sample_time : float, optional
-        With a value the controller is evaluated at t = k * sample_time and
-        held (zero-order hold), the plant being integrated piecewise between
-        samples; without, the controller is evaluated continuously, at every
-        right-hand-side evaluation.
+        With a value, callables and controller FMUs are evaluated at
+        t = k * sample_time and held (zero-order hold), the plant being
+        integrated piecewise between samples; without, they are evaluated
+        continuously. Discrete python-control systems use their own dt.
     record : sequence of str, optional
-        Output variable names to record at the output times.
+        Plant output names to record at the output times.
     max_step : float, optional
         Largest integration step (passed to ``solve_ivp``).
 
@@ -100,21 +107,23 @@ def simulate_closed_loop(fmu_path, controller, *, t_end, method="LSODA", rtol=1e
     dict
         ``"time"`` (ndarray), ``"states"``, ``"inputs"`` and ``"outputs"``
         (dicts of name to ndarray, aligned with ``"time"``). Every plant input
-        appears in ``"inputs"``, the ones the controller never sets as zeros.
+        appears in ``"inputs"``, the ones no controller sets as zeros.
 
     Raises
     ------
     SimulationError
-        If the controller returns an unknown or non-input name or a
-        non-finite value (checked at t = 0 before integrating, and at every
-        evaluation), if a recorded name is unknown, or if the integration fails.
+        Before integrating: an unknown variable in a connection or a record,
+        an input set twice, a controller of the wrong kind, a non-finite
+        gain, offset or output (checked at t = 0); during: a non-finite
+        output or a failed integration.
     """
     t_end = float(t_end)
     if not (math.isfinite(t_end) and t_end > 0):
         raise SimulationError(f"t_end must be a finite time > 0 (got {t_end!r})")
     if sample_time is not None and not (math.isfinite(sample_time) and sample_time > 0):
         raise SimulationError(f"sample_time must be a finite time > 0 (got {sample_time!r})")
-    with PlantFunction(fmu_path, parameters=parameters) as plant:
+    controllers = list(controller) if isinstance(controller, (list, tuple)) else [controller]
+    with PlantFunction(fmu_path, parameters=parameters) as plant, contextlib.ExitStack() as stack:
         input_names = _input_names(plant)
         for name in record:
             plant.vr(name)  # raises SimulationError naming an unknown output
@@ -122,29 +131,24 @@ def simulate_closed_loop(fmu_path, controller, *, t_end, method="LSODA", rtol=1e
         if x_start.shape != (plant.nx,):
             raise SimulationError(f"x0 must have {plant.nx} entries ({', '.join(plant.state_names)}), "
                                   f"got shape {x_start.shape}")
+        blocks = []
+        for c in controllers:
+            block = as_block(c, plant, sample_time=sample_time)
+            stack.callback(block.close)
+            blocks.append(block)
+        loop = _Loop(plant, blocks, input_names)
+        z_start = np.concatenate([x_start] + [b.x0 for b in blocks])
         if atol is None:
-            atol = rtol * _state_nominals(plant)
-
-        def control(t, x):
-            return _checked_inputs(controller(t, x, plant), input_names, t)
-
-        control(0.0, x_start)  # validate before integrating
+            atol = rtol * np.concatenate([_state_nominals(plant)] + [np.ones(b.nx) for b in blocks])
         options = dict(method=method, rtol=rtol, atol=atol)
         if max_step is not None:
             options["max_step"] = max_step
-        if sample_time is None:
-            times, states = _integrate(plant, lambda t, x: control(t, x), 0.0, t_end, x_start, options)
-            held = None
-        else:
-            times, states, held = _integrate_sampled(plant, control, t_end, x_start, sample_time, options)
-
-        inputs = np.empty((len(times), len(input_names)))
+        times, states, inputs = loop.integrate(z_start, t_end, options)
         outputs = np.empty((len(times), len(record)))
-        for k, (t, x) in enumerate(zip(times, states)):
-            u = control(t, x) if held is None else held[k]
-            inputs[k] = [u[name] for name in input_names]
-            plant.derivatives(x, t=t, inputs=u)
-            if record:
+        if record:
+            for k, (t, z) in enumerate(zip(times, states)):
+                plant.set(dict(zip(input_names, inputs[k])))
+                plant.set_state(z[:plant.nx], t=t)
                 outputs[k] = plant.get(list(record))
         return {
             "time": times,
@@ -154,39 +158,106 @@ def simulate_closed_loop(fmu_path, controller, *, t_end, method="LSODA", rtol=1e
         }
 
 
-def _integrate(plant, inputs_at, t0, t1, x_start, options):
-    """One ``solve_ivp`` run over [t0, t1] with ``inputs_at(t, x)`` giving the full input dict."""
-    def rhs(t, x):
-        return plant.derivatives(x, t=t, inputs=inputs_at(t, x))
+class _Loop:
+    """The plant and its controllers as one ODE in z = (plant x, the blocks' continuous states)."""
 
-    solution = solve_ivp(rhs, (t0, t1), x_start, **options)
-    if not solution.success:
-        raise SimulationError(f"{plant.path.name}: integration failed at t = {solution.t[-1]:.6g} s: "
-                              f"{solution.message}")
-    return solution.t, solution.y.T
+    def __init__(self, plant, blocks, input_names):
+        self.plant, self.blocks, self.input_names = plant, blocks, input_names
+        self.nx = plant.nx
+        reads = sorted({name for b in blocks for name in b.reads})
+        self.reads = reads
+        self._read_refs = [plant.vr(n) for n in reads]
+        self._read_index = {b: [reads.index(n) for n in b.reads] for b in blocks}
+        self._input_refs = [plant.vr(n) for n in input_names]
+        offsets = np.cumsum([self.nx] + [b.nx for b in blocks])
+        self._slices = {b: slice(o - b.nx, o) for b, o in zip(blocks, offsets[1:])}
+
+    def _plant_values(self, t, z):
+        self.plant.set_state(z[:self.nx], t=t)  # plant outputs do not depend on its inputs
+        return self.plant.get_refs(self._read_refs) if self._read_refs else np.empty(0)
+
+    def _outputs(self, block, t, z, values):
+        out = block.outputs(t, z[self._slices[block]], values[self._read_index[block]])
+        if isinstance(out, dict):
+            return _checked_inputs(out, self.input_names, t)
+        out = np.asarray(out, dtype=float)
+        if out.shape != (len(block.writes),):
+            raise SimulationError(f"{block.name} returned {out.shape} values for its {len(block.writes)} outputs "
+                                  f"({', '.join(block.writes)})")
+        if not np.all(np.isfinite(out)):
+            raise SimulationError(f"{block.name} returned non-finite outputs {out} at t = {t:.6g} s")
+        return dict(zip(block.writes, out))
+
+    def inputs(self, t, z, held):
+        """The full plant input dict at (t, z), sampled blocks at their held values."""
+        values = self._plant_values(t, z)
+        u = dict.fromkeys(self.input_names, 0.0)
+        owner = {}
+        for block in self.blocks:
+            out = held[block] if block.sample_time is not None else self._outputs(block, t, z, values)
+            for name, value in out.items():
+                if name in owner:
+                    raise SimulationError(f"plant input {name} is set by both {owner[name]} and {block.name}")
+                owner[name] = block.name
+                u[name] = value
+        return u, values
+
+    def rhs(self, t, z, held):
+        u, values = self.inputs(t, z, held)
+        self.plant.set_refs(self._input_refs, [u[n] for n in self.input_names])
+        self.plant.set_state(z[:self.nx], t=t)
+        dz = [self.plant.state_derivatives()]
+        for block in self.blocks:
+            if block.nx and block.sample_time is None:
+                dz.append(block.derivatives(t, z[self._slices[block]], values[self._read_index[block]]))
+            elif block.nx:
+                dz.append(np.zeros(block.nx))  # discrete states move at the samples only
+        return np.concatenate(dz)
+
+    def sample(self, t, z, due, held):
+        """At a sample instant t_k: hold u_k = g(x_k, y_k) and advance x_k+1 = f(x_k, y_k) of the blocks due."""
+        values = self._plant_values(t, z)
+        z = z.copy()
+        for block in due:
+            s = self._slices[block]
+            held[block] = self._outputs(block, t, z, values)
+            if block.nx:
+                z[s] = block.update(t, z[s], values[self._read_index[block]])
+        return z
+
+    def integrate(self, z, t_end, options):
+        """Piecewise between the sample instants; returns times, states and the plant inputs at them."""
+        sampled = [b for b in self.blocks if b.sample_time is not None]
+        instants = sorted({0.0, t_end} | {k * b.sample_time for b in sampled
+                                           for k in range(1, int(math.ceil(t_end / b.sample_time - 1e-9)))})
+        held = {}
+        z = self.sample(0.0, z, sampled, held)  # validates every sampled block at t = 0
+        self.inputs(0.0, z, held)               # and every continuous one
+        times, states, inputs = [], [], []
+        for t0, t1 in zip(instants[:-1], instants[1:]):
+            if t0 > 0:
+                z = self.sample(t0, z, [b for b in sampled if _is_multiple(t0, b.sample_time)], held)
+            solution = solve_ivp(lambda t, y: self.rhs(t, y, held), (t0, t1), z, **options)
+            if not solution.success:
+                raise SimulationError(f"{self.plant.path.name}: integration failed at t = {solution.t[-1]:.6g} s: "
+                                      f"{solution.message}")
+            first = 0 if not times else 1
+            for t, y in zip(solution.t[first:], solution.y.T[first:]):
+                u = self.inputs(t, y, held)[0]
+                times.append(t)
+                states.append(y)
+                inputs.append([u[n] for n in self.input_names])
+            z = solution.y[:, -1]
+        return np.array(times), np.array(states), np.array(inputs)
 
 
-def _integrate_sampled(plant, control, t_end, x_start, sample_time, options):
-    """Piecewise integration between samples with the controller's output held (zero-order hold)."""
-    n_samples = int(math.ceil(t_end / sample_time - 1e-9))
-    times, states, held = [np.array([0.0])], [x_start[None, :]], []
-    x = x_start
-    u = None
-    for k in range(n_samples):
-        t0, t1 = k * sample_time, min((k + 1) * sample_time, t_end)
-        u = control(t0, x)
-        if k == 0:
-            held.append(u)
-        t, y = _integrate(plant, lambda t, x, u=u: u, t0, t1, x, options)
-        times.append(t[1:])
-        states.append(y[1:])
-        held.extend([u] * (len(t) - 1))
-        x = y[-1]
-    return np.concatenate(times), np.concatenate(states), held
+def _is_multiple(t, step):
+    k = round(t / step)
+    return abs(t - k * step) <= 1e-9 * max(1.0, abs(t))
 
 
 def _checked_inputs(values, input_names, t):
-    """The controller's output as a complete input dict, or SimulationError naming the problem."""
+    """A callable controller's output dict, checked: plant input names and finite values."""
     if not isinstance(values, dict):
         raise SimulationError(f"the controller must return a dict of input name to value "
                               f"(got {type(values).__name__} at t = {t:.6g} s)")
@@ -194,13 +265,13 @@ def _checked_inputs(values, input_names, t):
     if unknown:
         raise SimulationError(f"the controller returned unknown input(s) {', '.join(map(repr, unknown))}; "
                               f"the plant's inputs are {', '.join(input_names)}")
-    full = dict.fromkeys(input_names, 0.0)
+    checked = {}
     for name, value in values.items():
         value = float(value)
         if not math.isfinite(value):
             raise SimulationError(f"the controller returned a non-finite {name} = {value} at t = {t:.6g} s")
-        full[name] = value
-    return full
+        checked[name] = value
+    return checked
 
 
 def _input_names(plant):

@@ -239,3 +239,44 @@ def _diagonal(name, gain):
     if not np.all(np.isfinite(values)) or np.any(values < 0):
         raise ValueError(f"{name} must be finite and >= 0 for pitch, roll and yaw (got {gain!r})")
     return values
+
+
+def pd_controller(*, kp, kd, torque_max, desired=(0.0, 0.0, 0.0)):
+    """PD attitude control on body-frame torques with saturation (what the ``pd`` controller FMU runs).
+
+    Per body axis of B_c: ``torque = clip(-kp (angle - desired) - kd omega, +-torque_max)``,
+    the angle about body x, y, z being pitch, yaw and roll (small angles, DESIGN §3) and
+    omega the plant's ``angular_velocity.x/y/z`` (Eq. 3.11).
+
+    Parameters
+    ----------
+    kp : float or array_like of 3
+        Attitude gains about body x, y, z [N m/rad].
+    kd : float or array_like of 3
+        Rate gains [N m s/rad].
+    torque_max : float
+        Saturation of each component [N m], > 0.
+    desired : array_like of 3, optional
+        Desired pitch, yaw, roll [rad] (body x, y, z order).
+
+    Returns
+    -------
+    callable
+        ``controller(t, x, plant) -> {"torque_x": ..., "torque_y": ..., "torque_z": ...}``.
+    """
+    kp = _diagonal("kp", kp)
+    kd = _diagonal("kd", kd)
+    desired = np.asarray(desired, dtype=float)
+    if desired.shape != (3,) or not np.all(np.isfinite(desired)):
+        raise ValueError(f"desired must be three finite angles in rad (got {desired!r})")
+    if not (math.isfinite(torque_max) and torque_max > 0):
+        raise ValueError(f"torque_max must be finite and > 0 N m (got {torque_max!r})")
+    about = ("pitch", "yaw", "roll")
+    rates = ("angular_velocity.x", "angular_velocity.y", "angular_velocity.z")
+
+    def controller(t, x, plant):
+        angle = np.array([x[plant.state_names.index(a)] for a in about])
+        torque = -kp * (angle - desired) - kd * plant.get(rates)
+        return dict(zip(("torque_x", "torque_y", "torque_z"), np.clip(torque, -torque_max, torque_max)))
+
+    return controller

@@ -13,7 +13,9 @@ from pathlib import Path
 
 import numpy as np
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Model
+from fmpy.fmi2 import (FMU2Model, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, free)
+from fmpy.logging import addLoggerProxy
 
 from .errors import SimulationError
 
@@ -39,18 +41,43 @@ class PlantFunction:
         self._fmu = FMU2Model(guid=self.description.guid, unzipDirectory=self._dir,
                               modelIdentifier=self.description.modelExchange.modelIdentifier,
                               instanceName="orbiflex-plant")
-        self._fmu.instantiate()
+        self._messages = []
+        self._callbacks = self._logging_callbacks()
+        self._fmu.instantiate(callbacks=self._callbacks)
         self._fmu.setupExperiment(startTime=0.0)
         self._fmu.enterInitializationMode()
         if parameters:
             self.set(parameters)
-        self._fmu.exitInitializationMode()
+        self._call(self._fmu.exitInitializationMode)
         self._fmu.newDiscreteStates()
         self._fmu.enterContinuousTimeMode()
         self._x = (ctypes.c_double * self.nx)()
         self._dx = (ctypes.c_double * self.nx)()
-        self._fmu.getContinuousStates(self._x, self.nx)
+        if self.nx:
+            self._fmu.getContinuousStates(self._x, self.nx)
         self.x0 = np.array(self._x[:])
+
+    def _logging_callbacks(self):
+        """FMI callbacks that keep the FMU's error messages for the exceptions raised here."""
+        def log(component, instance, status, category, message):
+            if status >= 2:  # discard, error, fatal
+                self._messages.append(message.decode("utf-8", "replace"))
+
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = fmi2CallbackLoggerTYPE(log)
+        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(ctypes.byref(callbacks))
+        return callbacks
+
+    def _call(self, function, *args):
+        """Call an FMI function; a failure becomes a SimulationError with the FMU's own message."""
+        self._messages.clear()
+        try:
+            return function(*args)
+        except Exception as exc:
+            detail = "; ".join(self._messages) or str(exc)
+            raise SimulationError(f"{self.path.name}: {detail}") from None
 
     def vr(self, name):
         """Value reference of a variable, with a clear error for an unknown name."""
@@ -65,21 +92,39 @@ class PlantFunction:
 
     def set(self, values):
         """Set real variables by name (SI)."""
-        self._fmu.setReal([self.vr(k) for k in values], [float(v) for v in values.values()])
+        self._call(self._fmu.setReal, [self.vr(k) for k in values], [float(v) for v in values.values()])
 
     def get(self, names):
         """Real variables by name, at the last state set."""
         return np.array(self._fmu.getReal([self.vr(n) for n in names]))
 
+    def get_refs(self, refs):
+        """Real variables by value reference (from :meth:`vr`), at the last state set."""
+        return np.array(self._call(self._fmu.getReal, refs))
+
+    def set_refs(self, refs, values):
+        """Set real variables by value reference."""
+        self._fmu.setReal(refs, [float(v) for v in values])
+
+    def set_state(self, x, *, t=0.0):
+        """Set time ``t`` [s] and the continuous states ``x``; outputs read after this belong to them."""
+        self._fmu.setTime(float(t))
+        if self.nx:
+            self._x[:] = np.asarray(x, dtype=float)
+            self._fmu.setContinuousStates(self._x, self.nx)
+
+    def state_derivatives(self):
+        """State derivatives at the state, time and inputs last set."""
+        if self.nx:
+            self._call(self._fmu.getDerivatives, self._dx, self.nx)
+        return np.array(self._dx[:])
+
     def derivatives(self, x, *, t=0.0, inputs=None):
         """State derivatives at time ``t`` and state ``x`` (with optional inputs by name)."""
         if inputs:
             self.set(inputs)
-        self._fmu.setTime(float(t))
-        self._x[:] = np.asarray(x, dtype=float)
-        self._fmu.setContinuousStates(self._x, self.nx)
-        self._fmu.getDerivatives(self._dx, self.nx)
-        return np.array(self._dx[:])
+        self.set_state(x, t=t)
+        return self.state_derivatives()
 
     def close(self):
         """Free the instance and its unpacked files."""

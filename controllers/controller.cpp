@@ -1,0 +1,237 @@
+#include "controller.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace orbiflex {
+
+Controller::Controller(std::string name, std::string description, double stopTime) {
+  info_.name = std::move(name);
+  info_.description = std::move(description);
+  info_.stopTime = stopTime;
+  info_.outputInterval = stopTime / 1000.0;
+  Variable time;
+  time.name = "time";
+  time.unit = "s";
+  time.description = "Simulation time";
+  time.causality = "independent";
+  time.variability = "continuous";
+  time.binding = Binding::Time;
+  vars_.push_back(time);
+}
+
+int Controller::addInput(const std::string& name, const std::string& unit, const std::string& description) {
+  Variable v;
+  v.name = name;
+  v.unit = unit;
+  v.description = description;
+  v.causality = "input";
+  v.variability = "continuous";
+  v.start = 0.0;
+  v.binding = Binding::Input;
+  v.index = static_cast<int>(u_.size());
+  vars_.push_back(v);
+  u_.push_back(0.0);
+  return v.index;
+}
+
+int Controller::addParameter(const std::string& name, const std::string& unit, const std::string& description,
+                             double start) {
+  Variable v;
+  v.name = name;
+  v.unit = unit;
+  v.description = description;
+  v.causality = "parameter";
+  v.variability = "tunable";
+  v.initial = "exact";
+  v.start = start;
+  v.binding = Binding::Parameter;
+  v.index = static_cast<int>(p_.size());
+  vars_.push_back(v);
+  p_.push_back(start);
+  return v.index;
+}
+
+int Controller::addOutput(const std::string& name, const std::string& unit, const std::string& description) {
+  Variable v;
+  v.name = name;
+  v.unit = unit;
+  v.description = description;
+  v.causality = "output";
+  v.variability = "continuous";
+  v.binding = Binding::Output;
+  v.index = static_cast<int>(y_.size());
+  vars_.push_back(v);
+  y_.push_back(0.0);
+  return v.index;
+}
+
+int Controller::addState(const std::string& name, const std::string& unit, const std::string& description,
+                         double nominal) {
+  Variable v;
+  v.name = name;
+  v.unit = unit;
+  v.description = description;
+  v.causality = "local";
+  v.variability = "continuous";
+  v.initial = "exact";
+  v.start = 0.0;
+  v.nominal = nominal;
+  v.binding = Binding::State;
+  v.index = static_cast<int>(x_.size());
+  const int stateRef = static_cast<int>(vars_.size());
+  vars_.push_back(v);
+  Variable d;
+  d.name = "der(" + name + ")";
+  d.unit = unit.empty() ? "" : unit + "/s";
+  d.description = "Rate of " + name;
+  d.causality = "local";
+  d.variability = "continuous";
+  d.derivativeOf = stateRef;
+  d.binding = Binding::Derivative;
+  d.index = v.index;
+  vars_.push_back(d);
+  x_.push_back(0.0);
+  dx_.push_back(0.0);
+  return v.index;
+}
+
+void Controller::finishTable() {
+  std::vector<int> inputs, states;
+  for (std::size_t vr = 0; vr < vars_.size(); ++vr) {
+    if (vars_[vr].binding == Binding::Input) inputs.push_back(static_cast<int>(vr));
+    if (vars_[vr].binding == Binding::State) states.push_back(static_cast<int>(vr));
+  }
+  std::vector<int> all = states;
+  all.insert(all.end(), inputs.begin(), inputs.end());
+  for (Variable& v : vars_) {
+    if (v.binding == Binding::Output) v.dependencies = v.initialDependencies = all;
+    if (v.binding == Binding::Derivative) v.dependencies = v.initialDependencies = states;
+  }
+  initialParameters_ = p_;
+  initialStates_ = x_;
+}
+
+const std::string& Controller::parameterName(int index) const {
+  for (const Variable& v : vars_)
+    if (v.binding == Binding::Parameter && v.index == index) return v.name;
+  throw std::out_of_range("no parameter " + std::to_string(index));
+}
+
+void Controller::setParameter(const std::string& name, double value) {
+  for (const Variable& v : vars_)
+    if (v.binding == Binding::Parameter && v.name == name) {
+      if (!std::isfinite(value)) throw std::invalid_argument(name + " must be finite (got " + std::to_string(value) + ")");
+      set(v, value);
+      initialParameters_[v.index] = value;
+      return;
+    }
+  throw std::invalid_argument("unknown parameter " + name);
+}
+
+void Controller::setStartTime(double startTime) {
+  startTime_ = time_ = startTime;
+  computed_ = false;
+}
+
+void Controller::setTime(double time) {
+  time_ = time;
+  computed_ = false;
+}
+
+void Controller::exitInitialization() {
+  initialized_ = true;
+  computed_ = false;
+}
+
+void Controller::reset() {
+  p_ = initialParameters_;
+  x_ = initialStates_;
+  std::fill(u_.begin(), u_.end(), 0.0);
+  time_ = startTime_ = 0;
+  initialized_ = false;
+  computed_ = false;
+  parametersChanged();
+}
+
+void Controller::ensureComputed() {
+  if (computed_) return;
+  compute(time_ - startTime_);
+  for (std::size_t i = 0; i < y_.size(); ++i)
+    if (!std::isfinite(y_[i])) throw std::runtime_error("output " + std::to_string(i) + " of " + info_.name +
+                                                        " is not finite at t = " + std::to_string(time_) + " s");
+  computed_ = true;
+}
+
+double Controller::get(const Variable& v) {
+  switch (v.binding) {
+    case Binding::Time: return time_;
+    case Binding::State: return x_[v.index];
+    case Binding::Input: return u_[v.index];
+    case Binding::Parameter: return p_[v.index];
+    case Binding::Derivative: ensureComputed(); return dx_[v.index];
+    case Binding::Output: ensureComputed(); return y_[v.index];
+  }
+  return 0;
+}
+
+void Controller::set(const Variable& v, double value) {
+  switch (v.binding) {
+    case Binding::State:
+      if (initialized_) throw std::invalid_argument(v.name + " is a state: set it before initialization ends");
+      x_[v.index] = value;
+      break;
+    case Binding::Input: u_[v.index] = value; break;
+    case Binding::Parameter:
+      checkParameter(v.index, value);
+      p_[v.index] = value;
+      parametersChanged();
+      break;
+    default: throw std::invalid_argument(v.name + " (" + v.causality + ") cannot be set");
+  }
+  computed_ = false;
+}
+
+void Controller::getStates(double x[]) const { std::copy(x_.begin(), x_.end(), x); }
+
+void Controller::setStates(const double x[]) {
+  std::copy(x, x + x_.size(), x_.begin());
+  computed_ = false;
+}
+
+void Controller::getDerivatives(double dx[]) {
+  ensureComputed();
+  std::copy(dx_.begin(), dx_.end(), dx);
+}
+
+void Controller::directionalDerivative(const std::vector<const Variable*>&, const std::vector<const Variable*>&,
+                                       const double[], double[]) {
+  throw std::logic_error("the controller FMUs do not provide directional derivatives");
+}
+
+// Layout: [initialized, time, startTime, x..., u..., p...].
+std::vector<double> Controller::save() const {
+  std::vector<double> s{initialized_ ? 1.0 : 0.0, time_, startTime_};
+  s.insert(s.end(), x_.begin(), x_.end());
+  s.insert(s.end(), u_.begin(), u_.end());
+  s.insert(s.end(), p_.begin(), p_.end());
+  return s;
+}
+
+void Controller::restore(const std::vector<double>& s) {
+  if (s.size() != 3 + x_.size() + u_.size() + p_.size())
+    throw std::invalid_argument("the FMU state belongs to another model");
+  initialized_ = s[0] != 0;
+  time_ = s[1];
+  startTime_ = s[2];
+  auto it = s.begin() + 3;
+  std::copy(it, it + x_.size(), x_.begin());
+  it += x_.size();
+  std::copy(it, it + u_.size(), u_.begin());
+  it += u_.size();
+  std::copy(it, it + p_.size(), p_.begin());
+  computed_ = false;
+  parametersChanged();
+}
+
+}  // namespace orbiflex

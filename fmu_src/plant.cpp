@@ -1,0 +1,211 @@
+#include "plant.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace orbiflex {
+
+namespace {
+// Tolerance of "at a time event", relative to the time.
+double eventTolerance(double t) { return 1e-9 * std::max(1.0, std::abs(t)); }
+}  // namespace
+
+Plant::Plant(const Spacecraft& spacecraft)
+    : spacecraft_(spacecraft),
+      initialSpacecraft_(spacecraft),
+      model_(std::make_unique<Model>(spacecraft_)),
+      data_(std::make_unique<Data>(*model_)),
+      variables_(std::make_unique<VariableTable>(*model_)),
+      x_(model_->initialState()) {}
+
+ComponentInfo Plant::info() const {
+  ComponentInfo info;
+  info.name = model_->spacecraft().name;
+  info.description = model_->spacecraft().description;
+  info.stopTime = model_->spacecraft().orbit.period;
+  // One period of the fastest uncoupled mode, so that an importer's step
+  // limit per output interval (fmpy: 500) leaves room for tight tolerances.
+  double fastest = 0;  // rad/s
+  for (int k = 0; k < model_->bodyCount(); ++k)
+    for (int r = 0; r < model_->body(k).modeCount(); ++r) fastest = std::max(fastest, model_->body(k).modalFrequency(r));
+  info.outputInterval = info.stopTime / 1000.0;
+  if (fastest > 0) info.outputInterval = std::min(info.outputInterval, 2.0 * M_PI / fastest);
+  info.providesDirectionalDerivative = false;
+  return info;
+}
+
+void Plant::setStartTime(double startTime) {
+  startTime_ = time_ = startTime;
+  evaluated_ = false;
+}
+
+void Plant::setTime(double time) {
+  time_ = time;
+  evaluated_ = false;
+}
+
+void Plant::exitInitialization() {
+  modelStale_ = true;  // build the Model from the final parameters (DESIGN §2)
+  refreshModel();
+  initialized_ = true;
+}
+
+void Plant::reset() {
+  spacecraft_ = initialSpacecraft_;
+  modelStale_ = true;
+  refreshModel();
+  x_ = model_->initialState();
+  inputs_ = Inputs{};
+  time_ = startTime_ = 0;
+  pendingEvent_ = 0;
+  processedEvent_ = -1;
+  initialized_ = false;
+}
+
+// Rebuilds the Model after a parameter change.
+void Plant::refreshModel() {
+  if (!modelStale_) return;
+  model_ = std::make_unique<Model>(spacecraft_);
+  data_ = std::make_unique<Data>(*model_);
+  modelStale_ = false;
+  evaluated_ = false;
+}
+
+// Time since the start as the equations see it: at a time event the states
+// belong to the left limit of the prescribed motion (a deployment rate
+// before it jumps) until the event is processed, and to the right limit after.
+double Plant::modelTime() const {
+  double t = time_ - startTime_;
+  const double eps = eventTolerance(t);
+  if (initialized_ && std::abs(t - pendingEvent_) <= eps) t -= eps;
+  else if (std::abs(t - processedEvent_) <= eps) t += eps;
+  return t;
+}
+
+void Plant::evaluateModel() {
+  refreshModel();
+  if (evaluated_) return;
+  const int n = model_->coordinateCount();
+  if (!evaluate(*model_, *data_, modelTime(), x_.head(n), x_.tail(n), inputs_)) {
+    std::ostringstream os;
+    os << "equations of motion failed at t = " << time_
+       << " s: the mass matrix is not positive definite or a value is not finite (pitch = " << x_(0)
+       << " rad, roll = " << x_(1) << " rad, yaw = " << x_(2) << " rad)";
+    throw std::runtime_error(os.str());
+  }
+  evaluated_ = true;
+}
+
+double Plant::get(const Variable& v) {
+  switch (v.binding) {
+    case Binding::Time: return time_;
+    case Binding::State: return x_(v.index);
+    case Binding::Input: return v.index < 3 ? inputs_.generalizedTorque(v.index) : inputs_.bodyTorque(v.index - 3);
+    case Binding::Parameter: return parameter(spacecraft_, v);
+    case Binding::Derivative: {
+      evaluateModel();
+      const int n = model_->coordinateCount();
+      return v.index < n ? x_(n + v.index) : data_->qdd(v.index - n);
+    }
+    case Binding::Output:
+      evaluateModel();
+      if (v.output == OutputKind::FltMass || v.output == OutputKind::FltForce) reducedDynamics(*model_, *data_);
+      return outputValue(*model_, *data_, x_, v);
+  }
+  return 0;
+}
+
+void Plant::set(const Variable& v, double value) {
+  switch (v.binding) {
+    case Binding::State:
+      if (initialized_) throw std::invalid_argument(v.name + " is a state: set it before initialization ends");
+      x_(v.index) = value;
+      break;
+    case Binding::Input:
+      if (v.index < 3) inputs_.generalizedTorque(v.index) = value;
+      else inputs_.bodyTorque(v.index - 3) = value;
+      break;
+    case Binding::Parameter:
+      parameter(spacecraft_, v) = value;
+      modelStale_ = true;
+      break;
+    default: throw std::invalid_argument(v.name + " (" + v.causality + ") cannot be set");
+  }
+  evaluated_ = false;
+}
+
+void Plant::getStates(double x[]) const {
+  for (int i = 0; i < x_.size(); ++i) x[i] = x_(i);
+}
+
+void Plant::setStates(const double x[]) {
+  for (int i = 0; i < x_.size(); ++i) x_(i) = x[i];
+  evaluated_ = false;
+}
+
+void Plant::getDerivatives(double dx[]) {
+  evaluateModel();
+  const int n = model_->coordinateCount();
+  for (int i = 0; i < n; ++i) {
+    dx[i] = x_(n + i);
+    dx[n + i] = data_->qdd(i);
+  }
+}
+
+EventUpdate Plant::newDiscreteStates() {
+  refreshModel();
+  const int n = model_->coordinateCount();
+  const double t = time_ - startTime_;
+  // A constant-rate deployment starts or stops now: its impulse changes the rates.
+  EventUpdate update;
+  update.statesChanged = std::abs(t - pendingEvent_) <= eventTolerance(t) &&
+                         applyDeploymentImpulse(*model_, *data_, t, x_.head(n), x_.tail(n));
+  if (update.statesChanged) {
+    evaluated_ = false;
+    processedEvent_ = t;
+  }
+  pendingEvent_ = nextDeploymentEvent(*model_, t + eventTolerance(t));
+  update.nextEventTime = pendingEvent_;
+  return update;
+}
+
+void Plant::directionalDerivative(const std::vector<const Variable*>&, const std::vector<const Variable*>&,
+                                  const double[], double[]) {
+  throw std::logic_error("directional derivatives are not provided (providesDirectionalDerivative=false)");
+}
+
+// Layout: [initialized, time, startTime, pendingEvent, processedEvent, x..., inputs(6), parameters...].
+std::vector<double> Plant::save() const {
+  std::vector<double> s{initialized_ ? 1.0 : 0.0, time_, startTime_, pendingEvent_, processedEvent_};
+  s.insert(s.end(), x_.data(), x_.data() + x_.size());
+  for (int i = 0; i < 3; ++i) s.push_back(inputs_.generalizedTorque(i));
+  for (int i = 0; i < 3; ++i) s.push_back(inputs_.bodyTorque(i));
+  for (const Variable& v : variables_->all())
+    if (v.binding == Binding::Parameter) s.push_back(parameter(spacecraft_, v));
+  return s;
+}
+
+void Plant::restore(const std::vector<double>& s) {
+  std::size_t parameters = 0;
+  for (const Variable& v : variables_->all()) parameters += v.binding == Binding::Parameter;
+  const std::size_t nx = x_.size();
+  if (s.size() != 5 + nx + 6 + parameters)
+    throw std::invalid_argument("the FMU state belongs to another model (" + std::to_string(s.size()) +
+                                " numbers, expected " + std::to_string(5 + nx + 6 + parameters) + ")");
+  initialized_ = s[0] != 0;
+  time_ = s[1];
+  startTime_ = s[2];
+  pendingEvent_ = s[3];
+  processedEvent_ = s[4];
+  for (std::size_t i = 0; i < nx; ++i) x_(i) = s[5 + i];
+  for (int i = 0; i < 3; ++i) inputs_.generalizedTorque(i) = s[5 + nx + i];
+  for (int i = 0; i < 3; ++i) inputs_.bodyTorque(i) = s[8 + nx + i];
+  std::size_t k = 11 + nx;
+  for (const Variable& v : variables_->all())
+    if (v.binding == Binding::Parameter) parameter(spacecraft_, v) = s[k++];
+  modelStale_ = true;
+  refreshModel();
+}
+
+}  // namespace orbiflex
