@@ -2,7 +2,11 @@
 
 ::
 
-    orbiflex build CONFIG.yaml [-o FILE.fmu]
+    orbiflex build CONFIG.yaml [-o FILE.fmu] [--controller flt|qclc|qolc|pd]
+    orbiflex control CONFIG.yaml --controller flt|qclc|qolc|pd|lqr [--orbits N] [--kp-bar K --kv-bar K |
+                     --kp K --kv K | --kd K] [--switch-on S] [--bandwidth W] [--torque-max T]
+                     [--lqr-weights DEG DEG/S N.M] [--set NAME=VALUE ...] [--sample-time S]
+                     [--output FILE.csv] [--plot FILE.png]
     orbiflex simulate CONFIG [--orbits N] [--set NAME=VALUE ...] [--output FILE.csv]
                              [--plot FILE.png] [--rtol R] [--output-interval S]
                              [--solver CVode|Euler] [--step-size S] [--no-progress]
@@ -67,8 +71,35 @@ def _parser():
     build = commands.add_parser("build", help="build an FMU from a YAML configuration")
     build.add_argument("config", metavar="CONFIG.yaml", help="spacecraft configuration")
     build.add_argument("-o", "--output", metavar="FILE.fmu", help="where to write the FMU "
-                       "(default build/fmus/<name>.fmu)")
+                       "(default build/fmus/<name>.fmu, or <name>_<controller>.fmu)")
+    build.add_argument("--controller", choices=("flt", "qclc", "qolc", "pd"),
+                       help="build this controller FMU for the spacecraft instead of the spacecraft")
     build.set_defaults(command=_build)
+
+    control = commands.add_parser("control", help="closed loop: the spacecraft under a controller, with metrics")
+    control.add_argument("config", metavar="CONFIG.yaml", help="spacecraft configuration")
+    control.add_argument("--controller", required=True, choices=("flt", "qclc", "qolc", "pd", "lqr"),
+                         help="flt/qclc: feedback linearization on the plant's M~, F~ (Eq. 5.8); qolc: "
+                         "quasi-open loop (§5.3.1); pd: body-frame PD with saturation; lqr: LQR on the "
+                         "exact linearization")
+    control.add_argument("--orbits", type=float, default=0.01, help="orbits to simulate (default 0.01)")
+    control.add_argument("--kp-bar", type=float, help="flt/qclc/qolc position gain in orbit-rate units (36e4)")
+    control.add_argument("--kv-bar", type=float, help="flt/qclc/qolc velocity gain in orbit-rate units (1.2e3)")
+    control.add_argument("--kp", type=float, help="position gain: flt/qclc/qolc [1/s2], pd [N.m/rad]")
+    control.add_argument("--kv", type=float, help="flt/qclc/qolc velocity gain [1/s]")
+    control.add_argument("--kd", type=float, help="pd rate gain [N.m.s/rad]")
+    control.add_argument("--switch-on", type=float, metavar="S", help="flt/qclc/qolc: act from this time [s]")
+    control.add_argument("--bandwidth", type=float, metavar="W", help="pd: natural frequency of the default "
+                         "gains [rad/s] (default 100 orbital rates)")
+    control.add_argument("--torque-max", type=float, metavar="T", help="pd: torque saturation [N.m] (default 1)")
+    control.add_argument("--lqr-weights", type=float, nargs=3, default=(0.01, 0.01, 0.1),
+                         metavar=("DEG", "DEG_S", "N_M"), help="lqr: Bryson's rule maxima of angle, rate, torque")
+    control.add_argument("--set", dest="assignments", action="extend", nargs="+", default=[],
+                         metavar="NAME=VALUE", help="plant start value or parameter (SI; angles may take deg)")
+    control.add_argument("--sample-time", type=float, metavar="S", help="sample and hold the controller output")
+    control.add_argument("--output", metavar="FILE.csv", help="write the run as CSV")
+    control.add_argument("--plot", metavar="FILE.png", help="plot attitude, torques and deflections")
+    control.set_defaults(command=_control)
 
     simulate = commands.add_parser("simulate", help="simulate a configuration or FMU for some orbits")
     simulate.add_argument("config", metavar="CONFIG", help="a .yaml configuration or an .fmu file")
@@ -118,10 +149,36 @@ def _parser():
 
 
 def _build(arguments):
-    """``orbiflex build``: build the FMU and print its path."""
+    """``orbiflex build``: build the spacecraft (or a controller) FMU and print its path."""
     from .build import build_fmu
+    from .controller_fmus import build_controller_fmu
 
-    print(build_fmu(arguments.config, arguments.output))
+    if arguments.controller:
+        print(build_controller_fmu(arguments.config, arguments.controller, arguments.output))
+    else:
+        print(build_fmu(arguments.config, arguments.output))
+
+
+def _control(arguments):
+    """``orbiflex control``: run the closed loop, print its metrics, write the requested files."""
+    from .control_run import plot_control, run_control, write_control_csv
+    from .simulate import parse_assignments
+
+    gains = {name: getattr(arguments, name) for name in ("kp_bar", "kv_bar", "kp", "kv", "kd")
+             if getattr(arguments, name) is not None}
+    wall_start = time.perf_counter()
+    run = run_control(arguments.config, arguments.controller, orbits=arguments.orbits, gains=gains,
+                      switch_on_time=arguments.switch_on, bandwidth=arguments.bandwidth,
+                      torque_max=arguments.torque_max, lqr_weights=arguments.lqr_weights,
+                      parameters=parse_assignments(arguments.assignments), sample_time=arguments.sample_time)
+    print(f"{run.description}: {arguments.orbits:g} orbit(s), {time.perf_counter() - wall_start:.1f} s wall time")
+    width = max(len(name) for name in run.metrics)
+    for name, value in run.metrics.items():
+        print(f"  {name.ljust(width)}  {value:.6g}")
+    if arguments.output:
+        print(f"wrote {write_control_csv(run, arguments.output)}")
+    if arguments.plot:
+        print(f"wrote {plot_control(run, arguments.plot)}")
 
 
 def _simulate(arguments):

@@ -12,6 +12,11 @@
 * :func:`linearize_fd` — a finite-difference (central-difference)
   linearization of the plant FMU as a ``control.StateSpace``.
 * :func:`lqr_controller` — full-state LQR feedback ``u = -K (x - x_ref)``.
+* :func:`pd_controller` — PD on body-frame torques with saturation (the
+  ``pd`` controller FMU's law).
+* :func:`state_feedback`, :func:`lqr_design`, :func:`place_design` — full-state
+  feedback designed on an exact linearization (:func:`orbiflex.linearization.linearize`),
+  returned as python-control systems with the operating point, for the loop.
 """
 from __future__ import annotations
 
@@ -22,9 +27,10 @@ import numpy as np
 
 from .closed_loop import _state_nominals, reduced_dynamics
 from .fmu import PlantFunction
+from .loop_blocks import LinearController
 
-__all__ = ["flt_controller", "gains_from_orbit_units", "linearize_fd", "lqr_controller",
-           "ATTITUDE_INPUTS"]
+__all__ = ["flt_controller", "gains_from_orbit_units", "linearize_fd", "lqr_controller", "pd_controller",
+           "state_feedback", "lqr_design", "place_design", "ATTITUDE_INPUTS"]
 
 #: The generalized torques on pitch, roll and yaw (N m), in that order.
 ATTITUDE_INPUTS = ("Q_pitch", "Q_roll", "Q_yaw")
@@ -280,3 +286,54 @@ def pd_controller(*, kp, kd, torque_max, desired=(0.0, 0.0, 0.0)):
         return dict(zip(("torque_x", "torque_y", "torque_z"), np.clip(torque, -torque_max, torque_max)))
 
     return controller
+
+
+def state_feedback(linearization, gain, *, name="state_feedback"):
+    """Full-state feedback ``u = u0 - K (x - x0)`` on a linearization, ready for the loop.
+
+    Parameters
+    ----------
+    linearization : control.StateSpace
+        From :func:`orbiflex.linearization.linearize` (its ``operating_point`` gives x0, u0).
+    gain : array_like, shape (inputs, states)
+        K.
+    name : str, optional
+        The controller's name.
+
+    Returns
+    -------
+    orbiflex.loop_blocks.LinearController
+        A static python-control system reading the plant's states and driving its inputs,
+        with attributes ``gain`` (K) and ``closed_loop_poles`` (eigenvalues of A - B K).
+    """
+    K = np.asarray(gain, dtype=float)
+    nu, nx = linearization.ninputs, linearization.nstates
+    if K.shape != (nu, nx):
+        raise ValueError(f"the gain must be {nu} x {nx} (inputs x states of {linearization.name}), got {K.shape}")
+    if not np.all(np.isfinite(K)):
+        raise ValueError("the gain has non-finite entries")
+    point = linearization.operating_point
+    system = control.ss([], [], [], -K, inputs=list(linearization.state_labels),
+                        outputs=list(linearization.input_labels), name=name)
+    controller = LinearController(system, input_offset=dict(point.x), output_offset=dict(point.u))
+    controller.gain = K
+    controller.closed_loop_poles = np.linalg.eigvals(np.asarray(linearization.A) - np.asarray(linearization.B) @ K)
+    return controller
+
+
+def lqr_design(linearization, Q, R):
+    """LQR state feedback on a linearization (``control.lqr``), as :func:`state_feedback`."""
+    K, _, _ = control.lqr(linearization, Q, R)
+    return state_feedback(linearization, K, name="lqr")
+
+
+def place_design(linearization, poles):
+    """Pole placement (``control.place``) on a linearization, as :func:`state_feedback`.
+
+    ``poles`` are the closed-loop eigenvalues [1/s], one per state.
+    """
+    poles = np.asarray(poles, dtype=complex)
+    if poles.shape != (linearization.nstates,) or not np.all(np.isfinite(poles)):
+        raise ValueError(f"give {linearization.nstates} finite closed-loop poles (got shape {poles.shape})")
+    K = control.place(linearization.A, linearization.B, poles)
+    return state_feedback(linearization, K, name="pole_placement")

@@ -525,13 +525,13 @@ def controller_from_spec(settings, *, fmu_path, parameters, orbital_rate):
     return lqr_controller(model, np.diag(weights), R, np.zeros(nx))
 
 
-def metric_columns(*, tips, pointing):
-    """The metric column names (units in brackets) for the given tip outputs and pointing output."""
-    return ([f"peak |{name}| [N.m]" for name in ATTITUDE_INPUTS] + ["peak |Q| [N.m]", "settling time [s]",
+def metric_columns(*, tips, pointing, torques=ATTITUDE_INPUTS):
+    """The metric column names (units in brackets) for the given torque inputs, tip outputs and pointing output."""
+    return ([f"peak |{name}| [N.m]" for name in torques] + ["peak |Q| [N.m]", "settling time [s]",
             "final error [deg]"] + [f"peak |{tip}| [m]" for tip in tips] + (["pointing error [m]"] if pointing else []))
 
 
-def point_metrics(run, *, settling, tips=(), pointing_time=None):
+def point_metrics(run, *, settling, tips=(), pointing_time=None, torques=ATTITUDE_INPUTS):
     """The metrics of one closed-loop run.
 
     Parameters
@@ -545,6 +545,8 @@ def point_metrics(run, *, settling, tips=(), pointing_time=None):
         Tip-deflection outputs [m].
     pointing_time : float, optional
         When the pointing error is taken [s].
+    torques : sequence of str, optional
+        The plant inputs the controller drives [N m]; default the generalized torques.
 
     Returns
     -------
@@ -557,7 +559,8 @@ def point_metrics(run, *, settling, tips=(), pointing_time=None):
         A relative band with a zero initial attitude error (the band would be empty).
     """
     t = run["time"]
-    torques = np.column_stack([run["inputs"][name] for name in ATTITUDE_INPUTS])
+    torque_names = torques
+    torques = np.column_stack([run["inputs"][name] for name in torque_names])
     error = np.max(np.abs(np.column_stack([run["states"][name] for name in ATTITUDE_NAMES])), axis=1)
     kind, value = settling
     if kind == "relative" and error[0] == 0:
@@ -569,7 +572,8 @@ def point_metrics(run, *, settling, tips=(), pointing_time=None):
     values += [np.max(np.abs(run["outputs"][tip])) for tip in tips]
     if pointing_time is not None:
         values.append(np.interp(pointing_time, t, run["outputs"][POINTING_OUTPUT]))
-    return dict(zip(metric_columns(tips=tips, pointing=pointing_time is not None), map(float, values)))
+    columns = metric_columns(tips=tips, pointing=pointing_time is not None, torques=torque_names)
+    return dict(zip(columns, map(float, values)))
 
 
 def _settling_time(t, error, band):
