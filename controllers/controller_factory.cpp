@@ -49,7 +49,8 @@ std::unique_ptr<Component> makeController(const std::string& directory) {
   } else {
     throw std::invalid_argument(file + ": type must be flt, qolc or pd (got '" + type + "')");
   }
-  for (const auto& [name, value] : j.value("parameters", nlohmann::json::object()).items()) {
+  const nlohmann::json parameters = j.value("parameters", nlohmann::json::object());
+  for (const auto& [name, value] : parameters.items()) {
     if (!value.is_number()) throw std::invalid_argument(file + ": parameter " + name + " must be a number");
     try {
       controller->setParameter(name, value.get<double>());

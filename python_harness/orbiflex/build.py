@@ -64,7 +64,7 @@ def variable_table(resources: Path) -> dict:
     """
     proc = subprocess.run([str(core_binary("orbiflex-describe")), str(resources)], capture_output=True, text=True)
     if proc.returncode != 0:
-        raise BuildError(f"{resources}: {proc.stderr.strip()}")
+        raise BuildError(proc.stderr.strip().replace(str(resources).rstrip("/") + "/", ""))
     return json.loads(proc.stdout)
 
 
@@ -98,7 +98,11 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
         write_normalized_json(cfg, resources / "spacecraft.json")
         if controller is not None:
             (resources / "controller.json").write_text(json.dumps(controller, indent=1))
-        xml = render(variable_table(resources))
+        try:
+            xml = render(variable_table(resources))
+        except BuildError as error:
+            what = f"{config_path}" + (f" ({controller['type']} controller)" if controller is not None else "")
+            raise BuildError(f"{what}: {error}") from None
         partial = output.with_suffix(".fmu.partial")
         with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
             z.writestr("modelDescription.xml", xml)

@@ -1,0 +1,77 @@
+"""``orbiflex control`` and ``orbiflex build --controller``: one closed-loop run per controller,
+checked against the critically damped closed form where there is one."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from orbiflex.cli import main
+from orbiflex.control_run import run_control
+from orbiflex.errors import OrbiflexError
+from physics import CONFIGS
+
+INSAT = CONFIGS / "insat2.yaml"
+
+
+def critically_damped_settling(kp, band=0.02):
+    """The time e0 (1 + w t) exp(-w t) falls to band e0 for good, w = sqrt(kp) (Eq. 5.4, K_v^2 = 4 K_p)."""
+    x = brentq(lambda x: (1 + x) * math.exp(-x) - band, 1.0, 50.0)
+    return x / math.sqrt(kp)
+
+
+def test_qclc_from_the_command_line_settles_as_the_closed_form(tmp_path, capsys):
+    csv, png = tmp_path / "qclc.csv", tmp_path / "qclc.png"
+    assert main(["control", str(INSAT), "--controller", "qclc", "--kp-bar", "36e4", "--kv-bar", "1.2e3",
+                 "--orbits", "0.003", "--output", str(csv), "--plot", str(png)]) == 0
+    out = capsys.readouterr().out
+    settling = float(next(line for line in out.splitlines() if "settling time" in line).split()[-1])
+    period = 86164.1
+    kp = 36e4 * (2 * math.pi / period) ** 2
+    assert settling == pytest.approx(critically_damped_settling(kp), rel=1e-4)
+    assert "peak |solar_array.tip| [m]" in out and csv.exists() and png.stat().st_size > 10_000
+    table = np.genfromtxt(csv, delimiter=",", names=True)
+    assert abs(table["pitch"][0] - math.radians(1.0)) < 1e-12
+
+
+def test_each_controller_runs_and_the_pd_saturates(tmp_path):
+    pd = run_control(INSAT, "pd", orbits=0.003, torque_max=0.0005, fmu_dir=tmp_path)
+    for axis in "xyz":
+        assert pd.metrics[f"peak |torque_{axis}| [N.m]"] == pytest.approx(0.0005, rel=1e-12)
+    assert abs(pd.result["states"]["pitch"][-1]) < math.radians(1.0)
+    qolc = run_control(INSAT, "qolc", orbits=0.003, gains={"kp_bar": 36e4, "kv_bar": 1.2e3}, fmu_dir=tmp_path)
+    qclc = run_control(INSAT, "qclc", orbits=0.003, gains={"kp_bar": 36e4, "kv_bar": 1.2e3}, fmu_dir=tmp_path)
+    # QOLC's model runs on the desired attitude, the plant starts 1 deg off it: their flexible states
+    # part, and with them M~ and F~ (§5.3.1: "discrepancies ... would exist"); QCLC is exact (Eq. 5.9a).
+    w = math.sqrt(36e4) * 2 * math.pi / 86164.1
+    T = qclc.result["time"][-1]
+    assert qclc.metrics["final error [deg]"] == pytest.approx((1 + w * T) * math.exp(-w * T), rel=1e-5)
+    assert 2 * qclc.metrics["final error [deg]"] < qolc.metrics["final error [deg]"] < 1e-2
+    assert qolc.metrics["peak |Q_pitch| [N.m]"] == pytest.approx(qclc.metrics["peak |Q_pitch| [N.m]"], rel=0.05)
+    late = run_control(INSAT, "flt", orbits=0.003, switch_on_time=50.0, fmu_dir=tmp_path)
+    early = late.result["time"] < 50.0
+    assert np.all(late.result["inputs"]["Q_pitch"][early] == 0.0)
+    assert np.any(late.result["inputs"]["Q_pitch"][~early] != 0.0)
+
+
+def test_bad_control_requests_are_clear_errors(tmp_path, capsys):
+    with pytest.raises(OrbiflexError, match="kp_bar must be finite and >= 0"):
+        run_control(INSAT, "flt", gains={"kp_bar": -1.0, "kv_bar": 1.0}, fmu_dir=tmp_path)
+    with pytest.raises(OrbiflexError, match="give kp in s\\^-2 or kp_bar"):
+        run_control(INSAT, "qclc", gains={"kp_bar": 1.0, "kp": 1.0}, fmu_dir=tmp_path)
+    with pytest.raises(OrbiflexError, match="pd gains are kp and kd"):
+        run_control(INSAT, "pd", gains={"kv": 1.0}, fmu_dir=tmp_path)
+    with pytest.raises(OrbiflexError, match="needs a YAML configuration"):
+        run_control(tmp_path / "insat2.fmu", "flt", fmu_dir=tmp_path)
+    with pytest.raises(OrbiflexError, match=r"insat2.yaml \(pd controller\): controller.json: torque_max must be a number > 0"):
+        run_control(INSAT, "pd", torque_max=-1.0, fmu_dir=tmp_path)
+    assert main(["control", str(INSAT), "--controller", "lqr", "--kp", "1"]) == 1
+    assert "lqr takes weights" in capsys.readouterr().err
+
+
+def test_build_writes_a_controller_fmu(tmp_path, capsys):
+    out = tmp_path / "insat2_pd.fmu"
+    assert main(["build", str(INSAT), "--controller", "pd", "-o", str(out)]) == 0
+    assert out.exists() and str(out) in capsys.readouterr().out
