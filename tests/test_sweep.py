@@ -9,6 +9,7 @@ import shutil
 import numpy as np
 import pytest
 import yaml
+from scipy.integrate import simpson
 from scipy.optimize import brentq
 
 from orbiflex.cli import main
@@ -60,10 +61,25 @@ def _csv_rows(path):
         return list(csv.DictReader(stream))
 
 
+def _closed_form_effort(fmu, parameters, w, t_end, samples=2001):
+    """Integral of |M~ v + F~| over [0, t_end] with every angle on e0 (1 + w t) exp(-w t)."""
+    t = np.linspace(0.0, t_end, samples)
+    e = E0 * (1 + w * t) * np.exp(-w * t)
+    e_dot = -E0 * w**2 * t * np.exp(-w * t)
+    v = E0 * w**2 * (w * t - 1) * np.exp(-w * t)
+    norms = []
+    with PlantFunction(fmu, parameters=parameters) as plant:
+        for k in range(samples):
+            M, F = reduced_dynamics(plant, t[k], np.concatenate([np.full(3, e[k]), np.full(3, e_dot[k])]))
+            norms.append(np.linalg.norm(M @ np.full(3, v[k]) + F))
+    return simpson(norms, x=t)
+
+
 def test_metrics_match_the_critically_damped_closed_form(serial_run):
     """FLT on a rigid body: e(t) = e0 (1 + w t) exp(-w t), w = sqrt(kp) (Eqs. 5.4, 5.5), in every
     axis, so the 2 % settling time solves (1 + x) exp(-x) = 0.02 with x = w t; the torque
-    Q = M~ v + F~ peaks at t = 0, where v = -kp e0 (M~ of the point's I_xx, F~ ~1e-6 of M~ v)."""
+    Q = M~ v + F~ peaks at t = 0, where v = -kp e0 (M~ of the point's I_xx, F~ ~1e-6 of M~ v), and
+    its integral (the control effort) has a closed form too."""
     spec, report = serial_run
     assert report.computed == 4 and [row["status"] for row in report.rows] == ["ok"] * 4
     fmu = report.directory / "insat2_rigid.fmu"
@@ -82,6 +98,12 @@ def test_metrics_match_the_critically_damped_closed_form(serial_run):
         for name, value in zip(TORQUES, initial):
             assert row[f"peak |{name}| [N.m]"] == pytest.approx(abs(value), rel=1e-9), name
         assert row["peak |Q| [N.m]"] == pytest.approx(np.linalg.norm(initial), rel=1e-9)
+        # The control effort, integral of |Q| dt: Q = M~ v + F~ along the closed-form trajectory,
+        # v = e_dd = e0 w^2 (w t - 1) exp(-w t), integrated on a fine grid (Simpson). The metric
+        # integrates on the solver's output times (steps of seconds here), and the corner of |Q|
+        # where v changes sign (w t = 1) makes any rule O(h^2) there: ~1e-4 observed.
+        assert row["control effort [N.m.s]"] == pytest.approx(_closed_form_effort(fmu, parameters, w, t_end),
+                                                             rel=1e-3)
         assert M[0, 0] == pytest.approx(parameters["main_body.inertia.xx"], rel=1e-3)   # the swept I_xx
     table = report.table.read_text()
     assert table.count("| ok |") == 4 and report.plot.stat().st_size > 0

@@ -48,7 +48,8 @@ lists them. Values are numbers in SI units or, as on the CLI's ``--set``, a numb
 Metrics per point (columns of ``results.csv``, units in brackets):
 
 * ``peak |Q_pitch|``, ``peak |Q_roll|``, ``peak |Q_yaw|`` [N.m]: largest generalized control
-  torque; ``peak |Q|`` [N.m]: largest Euclidean norm of the three;
+  torque; ``peak |Q|`` [N.m]: largest Euclidean norm of the three; ``control effort`` [N.m.s]: the
+  angular impulse, the integral of that norm over the run (Simpson's rule on the output times);
 * ``settling time`` [s]: the last time the attitude error ``e(t) = max(|pitch|, |roll|, |yaw|)``
   leaves the band (``relative`` times e(0), or ``absolute_deg``), interpolated in log(e) between
   output samples; 0 if it never leaves it, NaN if it is still outside at the end of the run;
@@ -82,6 +83,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
+from scipy.integrate import simpson
 
 from .build import build_fmu
 from .closed_loop import simulate_closed_loop
@@ -527,7 +529,7 @@ def controller_from_spec(settings, *, fmu_path, parameters, orbital_rate):
 
 def metric_columns(*, tips, pointing, torques=ATTITUDE_INPUTS):
     """The metric column names (units in brackets) for the given torque inputs, tip outputs and pointing output."""
-    return ([f"peak |{name}| [N.m]" for name in torques] + ["peak |Q| [N.m]", "settling time [s]",
+    return ([f"peak |{name}| [N.m]" for name in torques] + ["peak |Q| [N.m]", "control effort [N.m.s]", "settling time [s]",
             "final error [deg]"] + [f"peak |{tip}| [m]" for tip in tips] + (["pointing error [m]"] if pointing else []))
 
 
@@ -567,8 +569,10 @@ def point_metrics(run, *, settling, tips=(), pointing_time=None, torques=ATTITUD
         raise SimulationError("metrics.settling.relative needs a non-zero initial attitude error; "
                               "use metrics.settling.absolute_deg")
     band = value * error[0] if kind == "relative" else math.radians(value)
-    values = [*np.max(np.abs(torques), axis=0), np.max(np.linalg.norm(torques, axis=1)),
-              _settling_time(t, error, band), math.degrees(error[-1])]
+    norm = np.linalg.norm(torques, axis=1)
+    effort = float(simpson(norm, x=t)) if len(t) > 2 else float(np.trapezoid(norm, t))   # angular impulse, integral of |Q| dt
+    values = [*np.max(np.abs(torques), axis=0), np.max(norm), effort, _settling_time(t, error, band),
+              math.degrees(error[-1])]
     values += [np.max(np.abs(run["outputs"][tip])) for tip in tips]
     if pointing_time is not None:
         values.append(np.interp(pointing_time, t, run["outputs"][POINTING_OUTPUT]))
