@@ -121,7 +121,7 @@ def test_the_pd_fmu_with_saturation_equals_the_python_pd(fmus):
 def test_python_control_systems_in_the_loop(fmus):
     """A static state feedback as a continuous StateSpace equals the callable; its zero-order-hold
     discrete version (dt) equals the callable sampled at dt; a NonlinearIOSystem FLT on the plant's
-    flt.* outputs equals the Python FLT."""
+    flt.* outputs equals the Python FLT; a TransferFunction equals its realization by hand."""
     plant, _, period = fmus
     n = 2 * math.pi / period
     kp, kv = gains_from_orbit_units(4e4, 4e2, n)
@@ -156,6 +156,15 @@ def test_python_control_systems_in_the_loop(fmus):
     e = simulate_closed_loop(plant, nonlinear, t_end=t_end, rtol=1e-10)
     f = simulate_closed_loop(plant, flt_controller(kp=kp, kv=kv), t_end=t_end, rtol=1e-10)
     assert np.abs(e["states"]["yaw"] - np.interp(e["time"], f["time"], f["states"]["yaw"])).max() < 1e-8 * E0
+    # A TransferFunction (a lead compensator on pitch) against its hand-made realization
+    # x_dot = -b x + e, Q = K (a - b) x + K e, for C(s) = K (s + a) / (s + b).
+    gain, a_, b_ = -2500.0 * kp * 5, 0.2 * math.sqrt(kp), 5 * math.sqrt(kp)
+    lead = control.tf([gain, gain * a_], [1.0, b_], inputs=["pitch"], outputs=["Q_pitch"], name="lead")
+    by_hand = control.ss([[-b_]], [[1.0]], [[gain * (a_ - b_)]], [[gain]], inputs=["pitch"], outputs=["Q_pitch"])
+    h = simulate_closed_loop(plant, lead, t_end=t_end, rtol=1e-10)
+    k = simulate_closed_loop(plant, by_hand, t_end=t_end, rtol=1e-10)
+    assert abs(h["states"]["pitch"][-1] - k["states"]["pitch"][-1]) < 1e-9 * E0
+    assert abs(h["states"]["pitch"][-1]) < 0.5 * E0   # the lead stabilizes pitch
     # An operating point: the loop holds the plant at the offset attitude.
     held = LinearController(feedback, input_offset={"pitch": E0, "roll": E0, "yaw": E0})
     g = simulate_closed_loop(plant, held, t_end=t_end, rtol=1e-10)
