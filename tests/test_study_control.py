@@ -7,6 +7,7 @@ pitch torques, the flexible QCLC libration and Fig. 5-7's tips) is not repeated 
 from __future__ import annotations
 
 import math
+from contextlib import closing
 
 import numpy as np
 import pytest
@@ -15,7 +16,7 @@ import yaml
 from orbiflex import study_control
 from orbiflex.build import build_fmu
 from orbiflex.closed_loop import simulate_closed_loop
-from orbiflex.control_designs import flt_controller, gains_from_orbit_units
+from orbiflex.control_designs import flt_controller, gains_from_orbit_units, qolc_controller
 from orbiflex.fmu import PlantFunction
 from orbiflex.studies import MSS_CONFIG, STUDIES, find_body, load_config_dict, run_study, slew_variant, write_variant
 from orbiflex.study_control import (INSAT2_CONFIG, MSS_CONTROL_CASES, MSS_GAINS, TABLE_5_3, rigid_appendages)
@@ -130,6 +131,75 @@ def test_flt_rejects_bad_desired_trajectories_and_switch_on_times(main_body):
     with pytest.raises(ValueError, match=r"q_desired\(0\) must return three finite"):
         simulate_closed_loop(fmu, flt_controller(kp=1e-6, kv=2e-3, q_desired=lambda t: np.full((3, 3), math.inf)),
                              t_end=1.0)
+
+
+# --------------------------------------------------------------------------
+# The quasi-open loop scheme (§5.3.1)
+
+
+def _flexible_insat2():
+    fmu = fmu_for(INSAT2_CONFIG)
+    with PlantFunction(fmu) as plant:
+        period = plant.get(["orbit.period"])[0]
+    return fmu, 2 * math.pi / period
+
+
+def test_qolc_along_the_qclc_response_is_the_qclc():
+    """Desired trajectory = the QCLC's own closed-loop libration, e0 (1 + w t) exp(-w t): the QOLC model
+    (q_r = q_d, flexible coordinates from Eq. 5.9b) then is the QCLC plant, and the QOLC plant, starting
+    on the trajectory, must follow it with the model's flexible state and the QCLC's torques."""
+    fmu, n = _flexible_insat2()
+    kp, kv = gains_from_orbit_units(100e4, 2.0e3, n)
+    w = math.sqrt(kp)
+
+    def qclc_response(t):
+        decay = math.exp(-w * t)
+        return (np.full(3, E0 * (1 + w * t) * decay), np.full(3, -E0 * w**2 * t * decay),
+                np.full(3, -E0 * w**2 * (1 - w * t) * decay))
+
+    t_end = 60.0   # 4.4 time constants, ~17 array periods
+    with closing(qolc_controller(fmu, kp=kp, kv=kv, t_end=t_end, q_desired=qclc_response)) as controller:
+        quasi_open = simulate_closed_loop(fmu, controller, t_end=t_end, rtol=1e-10)
+        model = np.array([controller.model_state(t) for t in quasi_open["time"]])
+    names = list(quasi_open["states"])
+    plant = np.column_stack([quasi_open["states"][name] for name in names])
+    tip_scale = np.max(np.abs(model[:, names.index("solar_boom.P1")]))
+    assert tip_scale > 1e-5                                     # the model's boom does vibrate (~0.7 mm)
+    assert np.max(np.abs(plant - model)[:, 3:6]) <= 1e-6 * tip_scale
+    for angle in ANGLES:
+        expected = np.array([qclc_response(t)[0][0] for t in quasi_open["time"]])
+        assert np.max(np.abs(quasi_open["states"][angle] - expected)) <= 1e-6 * E0
+    # pointwise, the QOLC torques are the QCLC law's (M~, F~ of the plant's own state) at the plant's state
+    quasi_closed = flt_controller(kp=kp, kv=kv)
+    applied = np.column_stack([quasi_open["inputs"][q] for q in TORQUES])
+    with PlantFunction(fmu) as instance:
+        law = np.array([[quasi_closed(t, x, instance)[q] for q in TORQUES]
+                        for t, x in zip(quasi_open["time"][::5], plant[::5])])
+    assert np.max(np.abs(applied[::5] - law)) <= 1e-6 * np.max(np.abs(law))
+
+
+def test_qolc_regulator_departs_from_the_closed_form_but_stays_bounded():
+    """q_d = 0 from 1 deg: the model stays undeformed, so the plant's appendage vibration is not cancelled
+    and the libration is not Eq. 5.4's: > 1 % of e0 off in yaw, the axis the array and boom bend in, where
+    the PD terms hold the undamped appendages' reaction to a residual oscillation: over the last eighth of
+    the 7.5 time constants (0.002 orbit at K_p = 36 x 10^4) more than twice the closed form's decayed error
+    (~1 % of e0) but < 10 % of e0; pitch, which they hardly couple to, stays within 1 % of e0 of the closed form."""
+    fmu, n = _flexible_insat2()
+    kp, kv = gains_from_orbit_units(36e4, 1.2e3, n)
+    t_end = 0.002 * 2 * math.pi / n
+    with closing(qolc_controller(fmu, kp=kp, kv=kv, t_end=t_end)) as controller:
+        run = simulate_closed_loop(fmu, controller, t_end=t_end, rtol=1e-9)
+        assert np.max(np.abs(controller.model_state(t_end)[3:])) < 1e-12   # nothing excites the model
+        with PlantFunction(fmu) as plant, pytest.raises(ValueError, match="integrated over"):
+            controller(t_end + 1.0, plant.x0, plant)
+    closed_form = _critically_damped(run["time"], w=math.sqrt(kp), e0=E0, e0_rate=0.0)
+    assert np.max(np.abs(run["states"]["yaw"] - closed_form)) > 1e-2 * E0
+    assert np.max(np.abs(run["states"]["pitch"] - closed_form)) < 1e-2 * E0
+    late = run["time"] > 0.875 * t_end
+    residual = np.max(np.abs(run["states"]["yaw"] - closed_form)[late])
+    assert 2 * np.max(closed_form[late]) < residual < 0.1 * E0
+    with pytest.raises(ValueError, match="t_end"):
+        qolc_controller(fmu, kp=kp, kv=kv, t_end=-1.0)
 
 
 # --------------------------------------------------------------------------

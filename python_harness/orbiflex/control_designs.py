@@ -61,7 +61,7 @@ def gains_from_orbit_units(kp_bar, kv_bar, orbital_rate):
     return np.asarray(kp_bar, dtype=float) * n**2, np.asarray(kv_bar, dtype=float) * n
 
 
-def flt_controller(*, kp, kv, q_desired=(0.0, 0.0, 0.0), switch_on_time=0.0):
+def flt_controller(*, kp, kv, q_desired=(0.0, 0.0, 0.0), switch_on_time=0.0, reduced_terms=reduced_dynamics):
     """Feedback-linearizing attitude controller, Eqs. 5.2 and 5.8.
 
     Parameters
@@ -80,12 +80,20 @@ def flt_controller(*, kp, kv, q_desired=(0.0, 0.0, 0.0), switch_on_time=0.0):
         Time [s] the controller is turned on; before it every torque is
         zero (thesis §5.5: the MSS controller is turned on half-way through
         the maneuver, the error "purposely allowed to build up").
+    reduced_terms : callable, optional
+        ``reduced_terms(plant, t, x) -> (M~, F~)``, where the controller
+        takes M~ and F~ of Eq. 5.8a from: by default
+        :func:`orbiflex.closed_loop.reduced_dynamics`, the plant's actual
+        state (quasi-closed loop, §5.3.2); :func:`qolc_controller` passes a
+        model's (quasi-open loop, §5.3.1).
 
     Returns
     -------
     callable
         ``controller(t, x, plant) -> {"Q_pitch": ..., "Q_roll": ..., "Q_yaw": ...}``
-        for :func:`orbiflex.closed_loop.simulate_closed_loop`.
+        for :func:`orbiflex.closed_loop.simulate_closed_loop`; its attribute
+        ``desired(t)`` is the checked desired trajectory, an array of rows
+        (q_d, q_d_dot, q_d_ddot).
 
     Raises
     ------
@@ -135,10 +143,11 @@ def flt_controller(*, kp, kv, q_desired=(0.0, 0.0, 0.0), switch_on_time=0.0):
         x = np.asarray(x, dtype=float)
         q_d, q_d_dot, q_d_ddot = desired(t)
         v = q_d_ddot + kv * (q_d_dot - x[rate]) + kp * (q_d - x[angle])   # Eq. 5.2b
-        M, F = reduced_dynamics(plant, t, x)
+        M, F = reduced_terms(plant, t, x)
         Q = M @ v + F                                                      # Eqs. 5.2a, 5.8
         return dict(zip(ATTITUDE_INPUTS, Q))
 
+    controller.desired = desired
     return controller
 
 
@@ -337,3 +346,99 @@ def place_design(linearization, poles):
         raise ValueError(f"give {linearization.nstates} finite closed-loop poles (got shape {poles.shape})")
     K = control.place(linearization.A, linearization.B, poles)
     return state_feedback(linearization, K, name="pole_placement")
+
+
+def qolc_controller(fmu_path, *, kp, kv, t_end, q_desired=(0.0, 0.0, 0.0), switch_on_time=0.0, parameters=None,
+                    rtol=1e-10):
+    """Feedback linearization with the quasi-open loop scheme of §5.3.1 (Fig. 5-5a).
+
+    M~ and F~ (Eq. 5.8a) are evaluated not on the plant's state but on a model's, whose
+    librational coordinates are the desired ones, q_r = (q_r)_d, and whose flexible coordinates
+    are integrated off-line, before the run, from Eq. 5.9b with v = (q_r_dd)_d: the model is
+    driven by ``Q_r = M~ (q_r_dd)_d + F~``, which keeps its q_r on the desired trajectory. The
+    control is then ``Q_r = M~_model v + F~_model`` with v from the plant's actual librational
+    state (Eq. 5.2b); the closed loop is exactly Eq. 5.4 only while the plant's flexible state is
+    the model's.
+
+    Parameters
+    ----------
+    fmu_path : path-like
+        The plant FMU, of which a second instance is the model.
+    kp, kv, q_desired, switch_on_time
+        As for :func:`flt_controller`.
+    t_end : float
+        End of the model's off-line integration [s]; the controller refuses later times.
+    parameters : dict, optional
+        FMU parameter values (SI) of the model, as given to the plant.
+    rtol : float, optional
+        Relative tolerance of the model's integration (absolute: ``rtol`` times the nominals).
+
+    Returns
+    -------
+    callable
+        ``controller(t, x, plant) -> dict`` as :func:`flt_controller`'s, with attributes
+        ``model_state(t)`` (the model's full state at t) and ``close()``, which frees the model
+        instance (call it when done, e.g. with ``contextlib.closing``).
+
+    Raises
+    ------
+    ValueError
+        As :func:`flt_controller`, or if ``t_end`` is not a finite time > 0; the controller raises
+        it for a time outside [0, t_end].
+    SimulationError
+        If the model's integration fails.
+    """
+    from scipy.integrate import solve_ivp
+
+    from .errors import SimulationError
+
+    t_end = float(t_end)
+    if not (math.isfinite(t_end) and t_end > 0):
+        raise ValueError(f"t_end must be a finite time > 0 in s (got {t_end!r})")
+    model = PlantFunction(fmu_path, parameters=parameters)
+    try:
+        names = model.state_names
+        angle = [names.index(a) for a in _ANGLES]
+        rate = [names.index(a + "_rate") for a in _ANGLES]
+        flexible = [j for j in range(model.nx) if j not in angle + rate]
+
+        def model_state(t, flexible_state):
+            """The model's full state: the desired q_r, q_r_dot and the given flexible coordinates and rates."""
+            q_d, q_d_dot, _ = desired(t)
+            x = np.empty(model.nx)
+            x[angle], x[rate], x[flexible] = q_d, q_d_dot, flexible_state
+            return x
+
+        def flexible_rates(t, flexible_state):
+            """Eq. 5.9b with q_r = (q_r)_d: the model under Q_r = M~ (q_r_dd)_d + F~."""
+            x = model_state(t, flexible_state)
+            M, F = reduced_dynamics(model, t, x)
+            torques = dict(zip(ATTITUDE_INPUTS, M @ desired(t)[2] + F))
+            return model.derivatives(x, t=t, inputs=torques)[flexible]
+
+        def model_terms(plant, t, x):
+            """M~ and F~ of the model at t (the plant's state x is not used: quasi-open loop)."""
+            if not 0.0 <= t <= t_end:
+                raise ValueError(f"the quasi-open loop model was integrated over [0, {t_end:g}] s "
+                                 f"(asked for t = {t:.6g} s)")
+            return reduced_dynamics(model, t, model_state(t, trajectory(t)))
+
+        controller = flt_controller(kp=kp, kv=kv, q_desired=q_desired, switch_on_time=switch_on_time,
+                                    reduced_terms=model_terms)
+        desired = controller.desired
+        if flexible:
+            solution = solve_ivp(flexible_rates, (0.0, t_end), model.x0[flexible], method="LSODA", rtol=rtol,
+                                 atol=rtol * _state_nominals(model)[flexible], dense_output=True)
+            if not solution.success:
+                raise SimulationError(f"{model.path.name}: the quasi-open loop model failed at t = "
+                                      f"{solution.t[-1]:.6g} s: {solution.message}")
+            trajectory = solution.sol
+        else:  # a rigid plant: the model is the desired attitude alone
+            def trajectory(t):
+                return np.empty(0)
+    except BaseException:
+        model.close()
+        raise
+    controller.model_state = lambda t: model_state(t, trajectory(t))
+    controller.close = model.close
+    return controller

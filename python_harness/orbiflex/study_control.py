@@ -27,6 +27,7 @@ import copy
 import csv
 import math
 import sys
+from contextlib import closing
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,7 +35,7 @@ from tqdm import tqdm
 
 from .build import REPO
 from .closed_loop import simulate_closed_loop
-from .control_designs import ATTITUDE_INPUTS, flt_controller, gains_from_orbit_units
+from .control_designs import ATTITUDE_INPUTS, flt_controller, gains_from_orbit_units, qolc_controller
 from .plots import ATTITUDE_NAMES
 from .simulate import result_to_csv, simulate
 from .studies import (_CENTIMETRES_PER_METRE, _LINK_TIPS, _POINTING_NAMES, LOWER_LINK, MEAN_POINTING_FRACTION,
@@ -83,6 +84,8 @@ REDUCED_RIGIDITY = 0.1
 #: Tumbling: Fig. 5-12's satellite "starts to tumble (the pitch angle reaches -90 deg)".
 TUMBLING_DEG = 90.0
 _ANGLE_RATES = tuple(f"{angle}_rate" for angle in ATTITUDE_NAMES)
+#: The case also run with the quasi-open loop scheme (§5.3.1), which the thesis describes but does not run.
+QUASI_OPEN_LOOP_CASE = "flexible"
 
 #: Table 5-2, maximum (Q_psi, Q_phi, Q_lambda) [N m] for the three gain sets of :data:`GAIN_SETS`,
 #: signed (+ counterclockwise); the 10 %-rigidity cases' Q_lambda is "+-" (equal magnitudes both ways).
@@ -205,8 +208,9 @@ def _orbital_rate(data):
 # Closed-loop runs
 
 
-def _closed_loop(workspace, data, *, case, controller, orbits, record, comment, max_step=None):
-    """Build a case, integrate it under ``controller`` with a progress bar and write ``runs/<case>.csv``.
+def _closed_loop(workspace, fmu, *, case, period, controller, orbits, record, max_step=None):
+    """Integrate ``fmu`` under ``controller`` for ``orbits`` (of ``period`` [s]) with a progress bar, and write
+    ``runs/<case>.csv``.
 
     Returns
     -------
@@ -214,8 +218,7 @@ def _closed_loop(workspace, data, *, case, controller, orbits, record, comment, 
         Name -> array: ``time``, ``orbit_count``, the states, the inputs and the ``record``-ed
         outputs (what the figure and table helpers of :mod:`orbiflex.studies` read).
     """
-    fmu = workspace.build(data, case=case, comment=comment)
-    t_end = orbits * float(data["orbit"]["period"])
+    t_end = orbits * period
     print(f"{workspace.name}: {case}: {orbits:g} orbit(s), closed loop", file=sys.stderr, flush=True)
     with tqdm(total=t_end, unit="s", file=sys.stderr, desc="simulating", leave=False,
               bar_format="{l_bar}{bar}| {n:.0f}/{total:.0f} s simulated [{elapsed}<{remaining}]") as bar:
@@ -264,10 +267,12 @@ def insat2_flt(*, workspace, orbits):
     base = load_config_dict(INSAT2_CONFIG)
     thermal_base = load_config_dict(INSAT2_THERMAL_CONFIG)
     n = _orbital_rate(base)
+    period = float(base["orbit"]["period"])
     e0 = math.radians(float(base["initial"]["pitch"]))
     if any(float(base["initial"][angle]) != base["initial"]["pitch"] for angle in ATTITUDE_NAMES):
         raise StudyError(f"{INSAT2_CONFIG.name}: the study needs the same initial angle in pitch, roll and yaw")
     comparisons = _insat_open_loop(workspace, base=base, thermal_base=thermal_base, orbits=open_loop_orbits)
+    quasi_open = {}
     for case in INSAT_CASES:
         data = _insat_variant(case, base=base, thermal_base=thermal_base)
         record = () if case.rigid else INSAT_TIPS
@@ -275,19 +280,30 @@ def insat2_flt(*, workspace, orbits):
         for (kp_bar, kv_bar), torques in zip(GAIN_SETS, TABLE_5_2[case.slug]):
             kp, kv = gains_from_orbit_units(kp_bar, kv_bar, n)
             slug = f"{case.slug}_kp{kp_bar:.0f}"
-            run = _closed_loop(workspace, data, case=slug, controller=flt_controller(kp=kp, kv=kv),
-                               orbits=control_orbits, record=record,
-                               comment=f"insat2-flt: {case.label}, K_p = {kp_bar:g}, K_v = {kv_bar:g} (orbit-rate units)")
+            fmu = workspace.build(data, case=slug, comment=f"insat2-flt: {case.label}, K_p = {kp_bar:g}, "
+                                                           f"K_v = {kv_bar:g} (orbit-rate units)")
+            run = _closed_loop(workspace, fmu, case=slug, period=period, controller=flt_controller(kp=kp, kv=kv),
+                               orbits=control_orbits, record=record)
             runs[kp_bar] = run
             label = f"{case.label}, K_p = {kp_bar:.3g}"
             comparisons += _insat_rows(case, label=label, run=run, torques=torques, w=math.sqrt(kp), n=n, e0=e0,
                                        gain_index=GAIN_SETS.index((kp_bar, kv_bar)))
+            if case.slug == QUASI_OPEN_LOOP_CASE:
+                with closing(qolc_controller(fmu, kp=kp, kv=kv, t_end=control_orbits * period)) as controller:
+                    quasi_open[kp_bar] = _closed_loop(workspace, fmu, case=f"{slug}_qolc", period=period,
+                                                      controller=controller, orbits=control_orbits, record=record)
+                comparisons += _qolc_rows(f"QOLC, {label}", run=quasi_open[kp_bar], closed=run, w=math.sqrt(kp),
+                                          e0=e0)
         _insat_figure(workspace, case=case, runs=runs, n=n, e0=e0)
+    _qolc_figure(workspace, runs=quasi_open, w_per_gain={kp_bar: math.sqrt(kp_bar) * n for kp_bar in quasi_open},
+                 e0=e0)
     notes = [
-        "Control: Q_r = M~ v + F~, v = -K_p q_r - K_v q_r_dot (Eqs. 5.2, 5.8, q_d = 0), M~ and F~ from the plant's actual "
+        "Control: Q_r = M~ v + F~, v = -K_p q_r - K_v q_r_dot (Eqs. 5.2, 5.8, q_d = 0), M~ and F~ from the plant's "
+        "actual "
         "state (quasi-closed loop, §5.3.2), evaluated continuously; gains K_p n^2 [s^-2], K_v n [s^-1] from §5.2's "
         "orbit-rate units (n = 2 pi / 86164.1 s).",
-        f"Controlled runs {control_orbits:g} orbit, uncontrolled {open_loop_orbits:g} orbit; peak Q is the signed value "
+        f"Controlled runs {control_orbits:g} orbit, uncontrolled {open_loop_orbits:g} orbit; peak Q is the signed "
+        "value "
         "of largest magnitude over the run (Table 5-2 signs: + counterclockwise); for the '+-' rows max |Q_lambda|.",
         "Rigid: the array and boom are rigid bodies with the uniform members' inertia (rigid_appendages), composite "
         "about the system c.m. ~ diag(768, 4454, 4354) kg m^2. Table 5-2's rigid torques (Q = M v at t = 0) imply "
@@ -297,7 +313,8 @@ def insat2_flt(*, workspace, orbits):
         "The librational response must be the critically damped closed form e0 (1 + w t) exp(-w t) (unit rates: "
         "e0' t exp(-w t)) in every axis and case, rigid or flexible (Eq. 5.9a): the 'max |q - closed form| / e0' "
         "rows are orbiflex's verification, no thesis value.",
-        "Flexible: at t = 0 (no deformation, no rates) Q = M~ v + F~ with v = -K_p e0 in every axis and F~ ~ 1e-6 N m, so "
+        "Flexible: at t = 0 (no deformation, no rates) Q = M~ v + F~ with v = -K_p e0 in every axis and F~ ~ 1e-6 "
+        "N m, so "
         "Q(0) has the sign of M~'s row sums; orbiflex's M~ is positive definite and diagonally dominant, and its "
         "Q_lambda(0) keeps the rigid sign, while Table 5-2 / §5.4 report a reversed +0.124 ... +0.329. Flexibility "
         "lowers orbiflex's yaw entry of M~ (array and boom bend along the local horizontal) more than its roll entry, "
@@ -307,7 +324,21 @@ def insat2_flt(*, workspace, orbits):
         "0.073 rad/s at K_p = 100 x 10^4, is far below the modes, 1.8 and 0.58 rad/s at 100 and 10 % rigidity), so a "
         "tenth of the stiffness gives about ten times the deflection; §5.4's 10 %-rigidity tips are ~60 times its "
         "design-stiffness ones, which the stiffness alone does not explain.",
+        "Quasi-open loop (QOLC, §5.3.1, which the thesis does not run; 'QOLC' rows, no thesis values): M~ and F~ "
+        "from a "
+        "second instance of the FMU whose librational coordinates are the desired ones (here 0) and whose flexible "
+        "coordinates are integrated beforehand from Eq. 5.9b (qolc_controller). That model stays undeformed, so the "
+        "control does not cancel the plant's appendage vibration: the libration departs from the closed form (the "
+        "'max |angle - closed form|' rows): pitch and roll still decay, yaw keeps a residual oscillation of a few % of "
+        "e0 (the appendages are undamped), with less torque where QCLC chases the vibration.",
         "The errors §5.2 quotes at 0.001 orbit have one significant digit (0.01 for the closed form's 0.0136 deg).",
+        "Uncontrolled (Figs. 5-2, 5-6, 5-9, 5-12, 5-13; CVode, rtol 1e-11): the rigid roll-yaw motion is unstable, so "
+        "its angles at 1/2 orbit follow the roll and yaw inertias, ~1.7x the thesis's. The appendages' libration-"
+        "driven deflections (1e-9 m) are the thesis's 'order of 1e-6 cm' within an order, and ten times larger at 10 % "
+        "rigidity (the quasi-static scaling). Thermally deformed (Fig. 5-12) the satellite tumbles before 0.5 orbit "
+        "as the thesis's does, but its array vibrates by 0.01 cm, not 1.7 cm, and its boom by ~1 cm, not 3.6 cm, "
+        "both measured, as the thesis's, from the thermally deformed shape (the tip outputs are elastic): not "
+        "explained.",
         "10 % rigidity: frequencies x sqrt(0.1) (with_stiffness_factor); thermal: configs/insat2_thermal.yaml "
         "(L*_1 = 0.22 %, L*_2 = 0.13 %, thermal strain model 'thesis' (Eq. 2.40), modal coordinates starting at 0). "
         "Table 5-2's first 10 %-rigidity gain reads 3.6 x 10^4, a misprint for 36 x 10^4.",
@@ -355,6 +386,38 @@ def _insat_rows(case, *, label, run, torques, w, n, e0, gain_index):
     return rows
 
 
+def _qolc_rows(label, *, run, closed, w, e0):
+    """The quasi-open loop run against the closed form and the quasi-closed loop run of the same gains."""
+    time = _series(run, "time")
+    closed_form = _critically_damped(time, w=w, e0=e0, e0_rate=0.0)
+    rows = [Comparison(label, f"max |{angle} - closed form| / e0 [-]",
+                       float(np.max(np.abs(_series(run, angle) - closed_form))) / e0, None,
+                       "§5.3.1: exact only while the model's flexible state is the plant's")
+            for angle in ATTITUDE_NAMES]
+    rows += [Comparison(label, f"max |{symbol}|, QOLC / QCLC [-]", _max_abs(run, name) / _max_abs(closed, name))
+             for name, symbol in zip(ATTITUDE_INPUTS, ("Q_psi", "Q_phi", "Q_lambda"))]
+    rows += [Comparison(label, f"max |{tip_label}|, QOLC / QCLC [-]", _max_abs(run, tip) / _max_abs(closed, tip))
+             for tip, tip_label in zip(INSAT_TIPS, INSAT_TIP_LABELS)]
+    return rows
+
+
+def _qolc_figure(workspace, *, runs, w_per_gain, e0):
+    """Quasi-open loop (§5.3.1): each angle's departure from the closed form, and the torques, for every gain."""
+    if not runs:
+        return
+    styles = ("-", "--", ":")
+    panels = [Panel(f"{angle} - closed form", "[deg]", tuple(
+        Curve(f"K_p = {kp_bar:.3g}", _orbits(run), np.degrees(_series(run, angle) - _critically_damped(
+            _series(run, "time"), w=w_per_gain[kp_bar], e0=e0, e0_rate=0.0)), style)
+        for (kp_bar, run), style in zip(runs.items(), styles))) for angle in ATTITUDE_NAMES]
+    panels += [Panel(symbol, "[N m]", tuple(Curve(f"K_p = {kp_bar:.3g}", _orbits(run), _series(run, name), style)
+                                            for (kp_bar, run), style in zip(runs.items(), styles)))
+               for name, symbol in zip(ATTITUDE_INPUTS, ("Q_psi", "Q_phi", "Q_lambda"))]
+    workspace.save_figure(_figure(title="INSAT II, FLT with the quasi-open loop scheme (§5.3.1, Fig. 5-5a): "
+                                        "flexible array & boom, 1 deg", panels=panels, columns=2),
+                          stem=f"{QUASI_OPEN_LOOP_CASE}_qolc")
+
+
 def _insat_open_loop(workspace, *, base, thermal_base, orbits):
     """Figs. 5-2, 5-6, 5-9, 5-12, 5-13: the uncontrolled responses, with the numbers §5.2/§5.4 quote."""
     at_thesis_length = orbits == INSAT_OPEN_LOOP_ORBITS
@@ -398,6 +461,8 @@ def _insat_open_loop(workspace, *, base, thermal_base, orbits):
         if tips:
             # §5.4 quotes one peak for the array and one for the boom: the boom's is the larger of its two directions
             thesis, source = {"open_loop_flexible": ((1e-6, 1e-6), "§5.4 (Fig. 5-6): 'of the order of 1e-6 cm'"),
+                              "open_loop_reduced_rigidity": ((2e-6, 1e-5), "§5.4 (on Fig. 5-12): 'Without thermal "
+                                                             "deformation ... 0.2e-5 and 0.1e-4 cm'"),
                               "open_loop_thermal_at_rest": ((1.7, 3.6), "§5.4 (Fig. 5-12): 1.7 and 3.6 cm")
                               }.get(slug, ((None, None), ""))
             rows.append(Comparison(label, f"max |{INSAT_TIP_LABELS[0]}| [cm]",
@@ -417,7 +482,7 @@ def _insat_open_loop(workspace, *, base, thermal_base, orbits):
 def _insat_figure(workspace, *, case, runs, n, e0):
     """Figs. 5-3/5-4 (rigid) or 5-7/5-8, 5-10/5-11, 5-14/5-15: libration, tips, torques for the three gains."""
     styles = ("-", "--", ":")
-    panels = [Panel("pitch (= roll = yaw) and its closed form (grey)", "angle [deg]", tuple(
+    panels = [Panel("pitch (= roll = yaw) and its closed form (black)", "angle [deg]", tuple(
         curve for (kp_bar, run), style in zip(runs.items(), styles) for curve in (
             Curve(f"K_p = {kp_bar:.3g}", _orbits(run), np.degrees(_series(run, "pitch")), style),
             Curve(f"closed form {kp_bar:.3g}", _orbits(run), np.degrees(_critically_damped(
@@ -480,8 +545,9 @@ class MssControlCase:
     @property
     def slew(self):
         """The slew as :func:`orbiflex.studies.slew_variant` builds it."""
-        return SlewCase(f"op_{self.duration_minutes:g}min" + (f"_base_{self.base_offset:g}m" if self.base_offset else ""),
-                        "out-of-plane", self.duration_minutes, self.figure, base_offset=self.base_offset)
+        offset = f"_base_{self.base_offset:g}m" if self.base_offset else ""
+        return SlewCase(f"op_{self.duration_minutes:g}min{offset}", "out-of-plane", self.duration_minutes, self.figure,
+                        base_offset=self.base_offset)
 
     @property
     def label(self):
@@ -522,37 +588,47 @@ def mss_control(*, workspace, orbits):
     """Table 5-3: peak torques, link deflections and pointing error of the controlled MSS slews."""
     run_orbits = MSS_ORBITS if orbits is None else orbits
     base = load_config_dict(MSS_CONFIG)
+    period = float(base["orbit"]["period"])
     kp, kv = gains_from_orbit_units(*MSS_GAINS, _orbital_rate(base))
     record = (*_LINK_TIPS[UPPER_LINK], *_LINK_TIPS[LOWER_LINK], *_POINTING_NAMES)
     open_loop = {}
     comparisons = []
     for case in MSS_CONTROL_CASES:
         data = slew_variant(base, case=case.slew)
-        if case.slew.slug not in open_loop:
-            open_loop[case.slew.slug] = _closed_loop(
-                workspace, data, case=f"{case.slew.slug}_uncontrolled", controller=_uncontrolled, orbits=run_orbits,
-                record=record, max_step=MSS_MAX_STEP, comment=f"mss-control: {case.slew.label}, uncontrolled")
+        if case.slew.slug not in open_loop:  # one FMU and one uncontrolled run per slew
+            fmu = workspace.build(data, case=case.slew.slug, comment=f"mss-control: {case.slew.label}, from "
+                                                                      "configs/mss.yaml")
+            open_loop[case.slew.slug] = fmu, _closed_loop(
+                workspace, fmu, case=f"{case.slew.slug}_uncontrolled", period=period, controller=_uncontrolled,
+                orbits=run_orbits, record=record, max_step=MSS_MAX_STEP)
+        fmu, uncontrolled = open_loop[case.slew.slug]
         switch_on = _switch_on_time(case, find_body(data, LOWER_LINK)["slew"])
-        run = _closed_loop(workspace, data, case=case.slug, controller=flt_controller(kp=kp, kv=kv,
-                                                                                       switch_on_time=switch_on),
-                           orbits=run_orbits, record=record, max_step=MSS_MAX_STEP,
-                           comment=f"mss-control: {case.label} (t = {switch_on:g} s), K_p = {MSS_GAINS[0]:g}, "
-                                   f"K_v = {MSS_GAINS[1]:g} (orbit-rate units)")
-        comparisons += _mss_rows(case, run=run, uncontrolled=open_loop[case.slew.slug], switch_on=switch_on,
+        run = _closed_loop(workspace, fmu, case=case.slug, period=period,
+                           controller=flt_controller(kp=kp, kv=kv, switch_on_time=switch_on), orbits=run_orbits,
+                           record=record, max_step=MSS_MAX_STEP)
+        comparisons += _mss_rows(case, run=run, uncontrolled=uncontrolled, switch_on=switch_on,
                                  at_thesis_length=run_orbits == MSS_ORBITS)
-        _mss_figure(workspace, case=case, run=run, uncontrolled=open_loop[case.slew.slug])
+        slew = find_body(data, LOWER_LINK)["slew"]
+        _mss_figure(workspace, case=case, run=run, uncontrolled=uncontrolled,
+                    slew_end=float(slew["start"]) + float(slew["duration"]))
     notes = [
         f"Control: the FLT of Eqs. 5.2/5.8 with q_d = 0, K_p = {MSS_GAINS[0]:g}, K_v = {MSS_GAINS[1]:g} in orbit-rate "
         "units (K_p n^2, K_v n, n = 2 pi / 6000 s), M~ and F~ from the actual state (QCLC); zero torque before the "
         "switch-on, half-way through the slew (2.5 or 5 minutes) or at its start (§5.5). Each case is compared with "
         "the same slew uncontrolled (same integrator); its numbers equal mss-slew's.",
-        "Peak torques: Table 5-3's magnitudes vs max |Q| over the run. In every case orbiflex's peak of each torque has "
+        "Peak torques: Table 5-3's magnitudes vs max |Q| over the run. In every case orbiflex's peak of each torque "
+        "has "
         "the opposite sign of the thesis's (signed peaks in the 'peak Q (signed)' rows), while the attitude at 0.25 "
-        "orbit has the thesis's sign and size and the INSAT II torques have the thesis's signs: Table 5-3 evidently "
-        "quotes the reaction (or the opposite convention); it is not a different motion.",
+        "orbit has the thesis's sign and size and the INSAT II torques have the thesis's signs: consistent with Table "
+        "5-3 quoting the reaction (the opposite convention); the motion itself agrees. The peak comes at the switch-on "
+        "or during the rest of the slew, where F~ carries the arm's reaction (the primary controller, Eq. 5.10a).",
+        "Peak Q_psi and, without the offset, Q_phi are 30-40 % below Table 5-3: the out-of-plane slew moves the arm "
+        "across the pitch axis, a second-order coupling of the same arm motion whose link deflections orbiflex finds "
+        "30-40 % below the thesis's (mss-slew, Table 4-4); Q_lambda, the first-order reaction, agrees within 15 %.",
         "Link deflections: max sqrt(tip_y^2 + tip_z^2). orbiflex's uncontrolled slews deflect the links ~30-40 % less "
         "than Table 4-4 (mss-slew); the controlled/uncontrolled ratio rows isolate what the control adds.",
-        f"Pointing error: mean and half the peak-to-peak of pointing.total over the last {100 * MEAN_POINTING_FRACTION:g} "
+        "Pointing error: mean and half the peak-to-peak of pointing.total over the last "
+        f"{100 * MEAN_POINTING_FRACTION:g} "
         "% of the run (mss-slew's window). The thesis's '+-' is half the p-p for the 5-minute case ('25.7 cm with 9.8 "
         "cm p-p') but the whole p-p for the offset case ('82.6 cm with a p-p fluctuation of 8.3 cm'): it is compared "
         "with the half p-p.",
@@ -560,9 +636,14 @@ def mss_control(*, workspace, orbits):
         "orbiflex measures the pointing error from the manipulator base (configs/mss.yaml, pointing.origin: base), "
         "which has no such shift, and the controlled offset error stays near the no-offset one. The uncontrolled "
         "offset errors are ~30 % below the thesis's for the same reason (mss-slew).",
+        "Without the offset the controlled 5-minute errors are ~10 cm below the thesis's (10 minutes: equal); "
+        "measuring from the system's c.m. instead (pointing.origin: centre_of_mass) adds only 2-4 cm: not explained. "
+        "The lower link's controlled/uncontrolled deflection ratio (+20-35 % vs the thesis's ~1) is not explained "
+        "either; the step in torque at a half-way switch-on excites the links, and the at-start cases show it too.",
     ]
     if orbits is not None and orbits != MSS_ORBITS:
-        notes.append(f"Runs of {orbits:g} orbit: Table 5-3 is at {MSS_ORBITS:g} orbit; values 'at 0.25 orbit' are at the "
+        notes.append(f"Runs of {orbits:g} orbit: Table 5-3 is at {MSS_ORBITS:g} orbit; values 'at 0.25 orbit' are at "
+                     "the "
                      "run's end and have no thesis value.")
     return comparisons, notes
 
@@ -609,20 +690,28 @@ def _mss_rows(case, *, run, uncontrolled, switch_on, at_thesis_length):
     return rows
 
 
-def _mss_figure(workspace, *, case, run, uncontrolled):
-    """Figs. 5-16 to 5-21: (a) libration, (b) link tip deflections, (c) control torques, (d) pointing error."""
+def _mss_figure(workspace, *, case, run, uncontrolled, slew_end):
+    """Figs. 5-16 to 5-21: (a) libration, (b) link tip deflections, (c) control torques, (d) pointing error,
+    and (e) the pointing error from the end of the slew (``slew_end`` [s]) on, on a scale that shows it."""
     orbits = _orbits(run)
     tips = tuple(Curve(f"{link}.{component}", orbits, _CENTIMETRES_PER_METRE * _series(run, f"{link}.{component}"))
                  for link in (UPPER_LINK, LOWER_LINK) for component in ("tip_y", "tip_z"))
     torques = tuple(Curve(symbol, orbits, _series(run, name))
                     for name, symbol in zip(ATTITUDE_INPUTS, ("Q_psi", "Q_phi", "Q_lambda")))
-    pointing = tuple(Curve(label, orbits, _CENTIMETRES_PER_METRE * _series(run, name))
-                     for label, name in zip(("S_x", "S_y", "S_z", "S_tot"), _POINTING_NAMES))
-    pointing += (Curve("S_tot uncontrolled", _orbits(uncontrolled),
-                       _CENTIMETRES_PER_METRE * _series(uncontrolled, "pointing.total"), "k--"),)
+
+    def pointing(after):
+        """S_x, S_y, S_z, S_tot [cm] and S_tot uncontrolled, from ``after`` [s] on."""
+        kept = _series(run, "time") >= after
+        curves = tuple(Curve(label, orbits[kept], _CENTIMETRES_PER_METRE * _series(run, name)[kept])
+                       for label, name in zip(("S_x", "S_y", "S_z", "S_tot"), _POINTING_NAMES))
+        kept = _series(uncontrolled, "time") >= after
+        return curves + (Curve("S_tot uncontrolled", _orbits(uncontrolled)[kept],
+                               _CENTIMETRES_PER_METRE * _series(uncontrolled, "pointing.total")[kept], "k--"),)
+
     panels = [_libration_panel({"controlled": run, "uncontrolled": uncontrolled}, styles=("-", "--")),
               Panel("link tip deflections", "deflection [cm]", tips),
               Panel("control effort", "torque [N m]", torques),
-              Panel("pointing error (Eq. 4.5)", "error [cm]", pointing)]
+              Panel("pointing error (Eq. 4.5)", "error [cm]", pointing(0.0)),
+              Panel(f"pointing error after the slew (t >= {slew_end:g} s)", "error [cm]", pointing(slew_end))]
     workspace.save_figure(_figure(title=f"MSS under FLT: {case.label} ({case.figure})", panels=panels),
                           stem=case.slug)
