@@ -179,11 +179,11 @@ def test_qolc_along_the_qclc_response_is_the_qclc():
 
 
 def test_qolc_regulator_departs_from_the_closed_form_but_stays_bounded():
-    """q_d = 0 from 1 deg: the model stays undeformed, so the plant's appendage vibration is not cancelled
-    and the libration is not Eq. 5.4's: > 1 % of e0 off in yaw, the axis the array and boom bend in, where
-    the PD terms hold the undamped appendages' reaction to a residual oscillation: over the last eighth of
-    the 7.5 time constants (0.002 orbit at K_p = 36 x 10^4) more than twice the closed form's decayed error
-    (~1 % of e0) but < 10 % of e0; pitch, which they hardly couple to, stays within 1 % of e0 of the closed form."""
+    """q_d = 0 from 1 deg: the model stays undeformed, so the appendages' elastic reaction on the plant is
+    not cancelled and the libration is not Eq. 5.4's: > 1 % of e0 off in yaw, the axis the array and boom
+    bend in, a slow departure which over the last eighth of the 7.5 time constants (0.002 orbit at
+    K_p = 36 x 10^4) is more than twice the closed form's decayed error (~1 % of e0) but < 10 % of e0;
+    pitch, which they hardly couple to, stays within 1 % of e0 of the closed form."""
     fmu, n = _flexible_insat2()
     kp, kv = gains_from_orbit_units(36e4, 1.2e3, n)
     t_end = 0.002 * 2 * math.pi / n

@@ -328,9 +328,10 @@ def insat2_flt(*, workspace, orbits):
         "from a "
         "second instance of the FMU whose librational coordinates are the desired ones (here 0) and whose flexible "
         "coordinates are integrated beforehand from Eq. 5.9b (qolc_controller). That model stays undeformed, so the "
-        "control does not cancel the plant's appendage vibration: the libration departs from the closed form (the "
-        "'max |angle - closed form|' rows): pitch and roll still decay, yaw keeps a residual oscillation of a few % of "
-        "e0 (the appendages are undamped), with less torque where QCLC chases the vibration.",
+        "control does not cancel the plant's appendages' elastic reaction (F~ of the actual state): the libration "
+        "departs from the closed form (the 'max |angle - closed form|' rows; most in yaw, the axis both appendages "
+        "bend in) smoothly, the slow loop filtering the vibration, and still decays, with less torque where QCLC "
+        "chases the vibration.",
         "The errors §5.2 quotes at 0.001 orbit have one significant digit (0.01 for the closed form's 0.0136 deg).",
         "Uncontrolled (Figs. 5-2, 5-6, 5-9, 5-12, 5-13; CVode, rtol 1e-11): the rigid roll-yaw motion is unstable, so "
         "its angles at 1/2 orbit follow the roll and yaw inertias, ~1.7x the thesis's. The appendages' libration-"
@@ -637,9 +638,10 @@ def mss_control(*, workspace, orbits):
         "which has no such shift, and the controlled offset error stays near the no-offset one. The uncontrolled "
         "offset errors are ~30 % below the thesis's for the same reason (mss-slew).",
         "Without the offset the controlled 5-minute errors are ~10 cm below the thesis's (10 minutes: equal); "
-        "measuring from the system's c.m. instead (pointing.origin: centre_of_mass) adds only 2-4 cm: not explained. "
-        "The lower link's controlled/uncontrolled deflection ratio (+20-35 % vs the thesis's ~1) is not explained "
-        "either; the step in torque at a half-way switch-on excites the links, and the at-start cases show it too.",
+        "measuring from the system's c.m. instead (pointing.origin: centre_of_mass) adds only ~2-4 cm: not explained. "
+        "Nor is the lower link's controlled/uncontrolled deflection ratio in the 5-minute slews (1.2-1.35, the "
+        "thesis's ~1): it appears with the controller on from the start too, so it is not the step in torque at a "
+        "half-way switch-on.",
     ]
     if orbits is not None and orbits != MSS_ORBITS:
         notes.append(f"Runs of {orbits:g} orbit: Table 5-3 is at {MSS_ORBITS:g} orbit; values 'at 0.25 orbit' are at "
