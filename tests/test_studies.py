@@ -29,7 +29,8 @@ def body(cfg, name):
 
 
 def test_the_registry_lists_the_studies_with_a_one_line_description():
-    assert list(STUDIES) == ["mss-slew", "pmc-thermal", "pmc-microgravity", "sfu-deploy", "sfu-deploy-material"]
+    assert list(STUDIES) == ["mss-slew", "pmc-thermal", "pmc-microgravity", "sfu-deploy", "sfu-deploy-material",
+                             "insat2-flt", "mss-control"]
     for study in STUDIES.values():
         assert callable(study)
         assert study.description.strip() and "\n" not in study.description
