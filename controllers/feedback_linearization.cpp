@@ -134,16 +134,17 @@ QuasiOpenLoop::QuasiOpenLoop(const Spacecraft& spacecraft)
 
 void QuasiOpenLoop::compute(double t) {
   const int n = model_.coordinateCount(), nf = n - 3;
+  // The model: q_r = q_r,d and its own flexible coordinates (§5.3.1).
+  const Desired d = desired(t);
+  q_.head<3>() = d.q;
+  qd_.head<3>() = d.rate;
   for (int i = 0; i < nf; ++i) {
     q_(3 + i) = x_[i];
     qd_(3 + i) = x_[nf + i];
   }
-  // Eq. (5.9b) with q_r = q_r,d, so v = q_r_dd,d: M_ff q_f_dd = -M_fr q_r_dd,d - F_f.
-  const Desired d = desired(t);
-  q_.head<3>() = d.q;
-  qd_.head<3>() = d.rate;
   if (!evaluate(model_, data_, t, q_, qd_, none_))
     throw std::runtime_error("the controller's model failed at t = " + std::to_string(t) + " s");
+  // Eq. (5.9b) with v = q_r_dd,d: M_ff q_f_dd = -M_fr q_r_dd,d - F_f.
   rhsFlexible_ = data_.rhs.tail(nf);
   rhsFlexible_.noalias() -= data_.massQ.bottomLeftCorner(nf, 3) * d.acceleration;
   massFlexible_.compute(data_.massQ.bottomRightCorner(nf, nf));
@@ -152,13 +153,10 @@ void QuasiOpenLoop::compute(double t) {
     dx_[i] = x_[nf + i];
     dx_[nf + i] = rhsFlexible_(i);
   }
-  // M~ and F~ at the measured librational state with the model's flexible state.
-  q_.head<3>() = measuredAttitude();
-  qd_.head<3>() = measuredRate();
-  if (!evaluate(model_, data_, t, q_, qd_, none_))
-    throw std::runtime_error("the controller's model failed at the measured attitude at t = " + std::to_string(t) + " s");
+  // M~ and F~ of the model's state, functions of time alone (computable off-line, the scheme's
+  // advantage); v from the measured librational state.
   reducedDynamics(model_, data_);
-  writeTorque(t, data_.fltMass, data_.fltForce, commandedAcceleration(d, q_.head<3>(), qd_.head<3>()));
+  writeTorque(t, data_.fltMass, data_.fltForce, commandedAcceleration(d, measuredAttitude(), measuredRate()));
 }
 
 }  // namespace orbiflex

@@ -5,8 +5,9 @@
 //    outputs flt.M_ij, flt.F_i: the FLT of a rigid spacecraft (Eq. 5.2) and
 //    the quasi-closed-loop control of a flexible one (QCLC, §5.3.2).
 //  * QuasiOpenLoop: M~ and F~ from a model of the spacecraft carried inside
-//    the controller, whose flexible coordinates are integrated with the
-//    rigid ones at their desired values (QOLC, §5.3.1, Eq. 5.9b).
+//    the controller, whose librational coordinates are their desired values
+//    and whose flexible coordinates it integrates (QOLC, §5.3.1, Eq. 5.9b):
+//    M~ and F~ are then functions of time alone.
 // The desired attitude moves by a sine ramp (Eq. 4.4) from its initial to
 // its final value; before switch_on_time the torques are zero (the MSS
 // "half-way" strategy, §5.5).

@@ -10,7 +10,7 @@ import pytest
 from fmpy.validation import validate_fmu
 
 from orbiflex.closed_loop import simulate_closed_loop
-from orbiflex.control_designs import flt_controller, gains_from_orbit_units, pd_controller
+from orbiflex.control_designs import flt_controller, gains_from_orbit_units, pd_controller, qolc_controller
 from orbiflex.controller_fmus import build_controller_fmu, flt_gains
 from orbiflex.errors import BuildError, SimulationError
 from orbiflex.loop_blocks import ControllerFmu, LinearController
@@ -93,6 +93,29 @@ def test_qolc_on_the_desired_trajectory_is_exact_and_equals_qclc(fmus):
     # The slew excites the appendages: the test is not trivially at rest.
     flexible = [n for n in names if n not in ANGLES and not n.endswith("_rate")]
     assert max(np.abs(qolc["states"][n] - qolc["states"][n][0]).max() for n in flexible) > 1e-3
+
+
+def test_the_qolc_fmu_loop_gives_the_python_quasi_open_loop(fmus):
+    """From 1 deg off in every axis the quasi-open loop is not exact (its model's flexible state parts
+    from the plant's); the FMU, which integrates its model together with the plant, and the Python
+    controller, which integrates it off-line, give the same trajectory."""
+    plant, controllers, period = fmus
+    n = 2 * math.pi / period
+    kp, kv = gains_from_orbit_units(36e4, 1.2e3, n)
+    t_end = 0.003 * period
+    python_controller = qolc_controller(plant, kp=kp, kv=kv, t_end=t_end)
+    try:
+        python = simulate_closed_loop(plant, python_controller, t_end=t_end, rtol=1e-10)
+    finally:
+        python_controller.close()
+    fmu = simulate_closed_loop(plant, ControllerFmu(controllers["qolc"], parameters=flt_gains(n, kp_bar=36e4,
+                                                                                              kv_bar=1.2e3)),
+                               t_end=t_end, rtol=1e-10)
+    w = math.sqrt(kp)
+    for angle in ANGLES:
+        assert abs(fmu["states"][angle][-1] - python["states"][angle][-1]) < 1e-7 * E0, angle
+        closed_form = E0 * (1 + w * t_end) * math.exp(-w * t_end)
+        assert abs(fmu["states"][angle][-1] - closed_form) > 1e-6 * E0   # not the exact FLT response
 
 
 def test_qolc_of_a_rigid_spacecraft_is_refused(tmp_path):

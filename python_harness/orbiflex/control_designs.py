@@ -30,7 +30,7 @@ from .fmu import PlantFunction
 from .loop_blocks import LinearController
 
 __all__ = ["flt_controller", "gains_from_orbit_units", "linearize_fd", "lqr_controller", "pd_controller",
-           "state_feedback", "lqr_design", "place_design", "ATTITUDE_INPUTS"]
+           "qolc_controller", "state_feedback", "lqr_design", "place_design", "ATTITUDE_INPUTS"]
 
 #: The generalized torques on pitch, roll and yaw (N m), in that order.
 ATTITUDE_INPUTS = ("Q_pitch", "Q_roll", "Q_yaw")
