@@ -12,6 +12,7 @@
 
 #include "fmi2Functions.h"
 #include "model/dynamics.hpp"
+#include "model/linearization.hpp"
 #include "model/model.hpp"
 #include "model/spacecraft.hpp"
 #include "model/variables.hpp"
@@ -49,6 +50,8 @@ struct Instance {
   double pendingEvent = 0;          // next time event (deployment start or stop), since start
   double processedEvent = -1;       // the last one whose impulse was applied
   bool modelStale = false, evaluated = false;
+  std::unique_ptr<TangentModel> tangent;  // of the current Model, made by the first directional derivative
+  Eigen::VectorXd stateSeed;              // its direction in the states
 
   void log(fmi2Status status, const char* category, const std::string& message) const {
     if (callbacks.logger && (loggingOn || status >= fmi2Warning))
@@ -100,22 +103,27 @@ void refreshModel(Instance& c) {
   if (!c.modelStale) return;
   c.model = std::make_unique<Model>(c.spacecraft);
   c.data = std::make_unique<Data>(*c.model);
+  c.tangent.reset();
   c.modelStale = false;
   c.evaluated = false;
+}
+
+// The model time at which the equations are evaluated. At a time event the
+// states belong to the left limit of the prescribed motion (a deployment rate
+// before it jumps) until the event is processed, and to the right limit after.
+double evaluationTime(const Instance& c) {
+  double t = c.time - c.startTime;
+  const double eps = 1e-9 * std::max(1.0, std::abs(t));
+  if (c.mode != Mode::Instantiated && std::abs(t - c.pendingEvent) <= eps) t -= eps;
+  else if (std::abs(t - c.processedEvent) <= eps) t += eps;
+  return t;
 }
 
 void evaluateModel(Instance& c) {
   refreshModel(c);
   if (c.evaluated) return;
   const int n = c.model->coordinateCount();
-  // At a time event the states belong to the left limit of the prescribed
-  // motion (a deployment rate before it jumps) until the event is processed,
-  // and to the right limit after.
-  double t = c.time - c.startTime;
-  const double eps = 1e-9 * std::max(1.0, std::abs(t));
-  if (c.mode != Mode::Instantiated && std::abs(t - c.pendingEvent) <= eps) t -= eps;
-  else if (std::abs(t - c.processedEvent) <= eps) t += eps;
-  if (!evaluate(*c.model, *c.data, t, c.x.head(n), c.x.tail(n), c.inputs)) {
+  if (!evaluate(*c.model, *c.data, evaluationTime(c), c.x.head(n), c.x.tail(n), c.inputs)) {
     std::ostringstream os;
     os << "equations of motion failed at t = " << c.time
        << " s: the mass matrix is not positive definite or a value is not finite (pitch = " << c.x(0)
@@ -431,10 +439,39 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size
   });
 }
 
-fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference[], size_t, const fmi2ValueReference[],
-                                        size_t, const fmi2Real[], fmi2Real[]) {
-  return guarded(c, "fmi2GetDirectionalDerivative", [&](Instance&) -> fmi2Status {
-    throw FmiError("directional derivatives are not provided (providesDirectionalDerivative=false)");
+// Exact (automatic differentiation, model/linearization.hpp) derivatives of
+// state derivatives and outputs along a direction in the states and inputs.
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
+                                        const fmi2ValueReference vKnown_ref[], size_t nKnown, const fmi2Real dvKnown[],
+                                        fmi2Real dvUnknown[]) {
+  return guarded(c, "fmi2GetDirectionalDerivative", [&](Instance& inst) {
+    requireMode(inst, "fmi2GetDirectionalDerivative",
+                {Mode::Initialization, Mode::Event, Mode::ContinuousTime, Mode::Terminated});
+    for (size_t i = 0; i < nUnknown; ++i) {
+      const Variable& v = variableAt(inst, vUnknown_ref[i]);
+      if (v.binding != Binding::Derivative && v.binding != Binding::Output)
+        throw FmiError("unknown " + v.name + " (" + v.causality + ") is neither a state derivative nor an output");
+    }
+    evaluateModel(inst);  // reports a failure of the equations of motion at this point
+    const Model& model = *inst.model;
+    if (!inst.tangent) inst.tangent = std::make_unique<TangentModel>(model);
+    inst.stateSeed.setZero(inst.x.size());
+    Inputs inputSeed;
+    for (size_t i = 0; i < nKnown; ++i) {
+      const Variable& v = variableAt(inst, vKnown_ref[i]);
+      if (v.binding == Binding::State) inst.stateSeed(v.index) += dvKnown[i];
+      else if (v.binding == Binding::Input && v.index < 3) inputSeed.generalizedTorque(v.index) += dvKnown[i];
+      else if (v.binding == Binding::Input) inputSeed.bodyTorque(v.index - 3) += dvKnown[i];
+      else throw FmiError("known " + v.name + " (" + v.causality + ") is neither a state nor an input");
+    }
+    if (!inst.tangent->directional(model, evaluationTime(inst), inst.x, inst.inputs, inst.stateSeed, inputSeed))
+      throw FmiError("the directional derivative of the equations of motion is not finite");
+    for (size_t i = 0; i < nUnknown; ++i) {
+      const Variable& v = variableAt(inst, vUnknown_ref[i]);
+      dvUnknown[i] = v.binding == Binding::Derivative ? inst.tangent->stateDerivative()(v.index)
+                                                      : inst.tangent->output(model, v);
+    }
+    return fmi2OK;
   });
 }
 

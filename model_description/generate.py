@@ -78,7 +78,7 @@ def render(table: dict) -> str:
         "modelIdentifier": "orbiflex",
         "canGetAndSetFMUstate": "true",
         "canSerializeFMUstate": "true",
-        "providesDirectionalDerivative": "false",
+        "providesDirectionalDerivative": "true",
         "canNotUseMemoryManagementFunctions": "true",
     })
     root.append(_unit_definitions({v["unit"] for v in variables if v["unit"]}))

@@ -8,8 +8,9 @@
 
 namespace orbiflex {
 
-void bodyMassMatrix(const BodyModel& bm, BodyState& b);
-Eigen::Vector3d bodyForce(const BodyModel& bm, BodyState& b, const Eigen::Vector3d& l, const Eigen::Vector3d& cm,
-                          double muOverR3);
+template <class S> void bodyMassMatrix(const BodyModel& bm, BodyStateT<S>& b);
+template <class S>
+Eigen::Matrix<S, 3, 1> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Eigen::Matrix<S, 3, 1>& l,
+                                 const Eigen::Matrix<S, 3, 1>& cm, double muOverR3);
 
 }  // namespace orbiflex

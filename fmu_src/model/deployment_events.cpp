@@ -33,7 +33,7 @@ bool applyDeploymentImpulse(const Model& model, Data& d, double t, const Eigen::
     jump = true;
     d.scratchQ.noalias() -= d.massExt.col(model.deployColumn(k)).head(n) * dl;
   }
-  if (jump) qd += d.ldlt.solve(d.scratchQ);
+  if (jump) qd += d.solver.ldlt().solve(d.scratchQ);
   return jump;
 }
 

@@ -9,44 +9,41 @@
 
 namespace orbiflex {
 
-using Eigen::Matrix3d;
-using Eigen::Vector3d;
-
-Data::Data(const Model& model) {
+template <class S> DataT<S>::DataT(const Model& model)
+    : solver(model.coordinateCount(), 1), solverFlexible(model.coordinateCount() - 3, 4) {
   const int n = model.coordinateCount(), nc = n + model.prescribedCount();
   body.resize(model.bodyCount());
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodyModel& bm = model.body(k);
     const int nk = bm.modeCount(), nz = bm.shapeCount();
-    BodyState& b = body[k];
-    b.JV = Eigen::MatrixXd::Zero(3, nc);
-    b.JW = Eigen::MatrixXd::Zero(3, nc);
-    b.P.assign(nz, Matrix3d::Zero());
-    b.zeta = b.zetaDot = b.zetaAcc0 = Eigen::VectorXd::Zero(nz);
-    b.JL = Eigen::MatrixXd::Zero(6 + nz, nc);
+    BodyStateT<S>& b = body[k];
+    b.JV = MatrixX<S>::Zero(3, nc);
+    b.JW = MatrixX<S>::Zero(3, nc);
+    b.P.assign(nz, Mat3<S>::Zero());
+    b.zeta = b.zetaDot = b.zetaAcc0 = VectorX<S>::Zero(nz);
+    b.JL = MatrixX<S>::Zero(6 + nz, nc);
     b.JL.block(6, model.offset(k), nk, nk).setIdentity();  // eta_dot_k is its own partial velocity
     if (bm.deploying()) {
       b.integrals = bm.integrals();
       b.JL(6 + bm.deployFirstColumn(), model.deployColumn(k)) = 1.0;  // the e_x field moves at l_dot
     }
-    b.Mk = Eigen::MatrixXd::Zero(6 + nz, 6 + nz);
+    b.Mk = MatrixX<S>::Zero(6 + nz, 6 + nz);
     const int na = static_cast<int>(model.activeColumns(k).size());
-    b.JLa = Eigen::MatrixXd::Zero(6 + nz, na);
-    b.MJ = Eigen::MatrixXd::Zero(6 + nz, na);
-    b.MJJ = Eigen::MatrixXd::Zero(na, na);
-    b.JF = Eigen::VectorXd::Zero(na);
-    b.force = Eigen::VectorXd::Zero(6 + nz);
+    b.JLa = MatrixX<S>::Zero(6 + nz, na);
+    b.MJ = MatrixX<S>::Zero(6 + nz, na);
+    b.MJJ = MatrixX<S>::Zero(na, na);
+    b.JF = VectorX<S>::Zero(na);
+    b.force = VectorX<S>::Zero(6 + nz);
   }
-  massExt = Eigen::MatrixXd::Zero(nc, nc);
-  momentum = Eigen::MatrixXd::Zero(3, nc);
-  forceExt = qdExt = qddExt = scratchExt = Eigen::VectorXd::Zero(nc);
-  prescribedAcc = Eigen::VectorXd::Zero(model.prescribedCount());
-  rhs = qdd = scratchQ = Eigen::VectorXd::Zero(n);
-  massQ = Eigen::MatrixXd::Zero(n, n);
-  ldlt = Eigen::LDLT<Eigen::MatrixXd>(n);
-  ldltFlexible = Eigen::LDLT<Eigen::MatrixXd>(n - 3);
-  flexibleRhs = Eigen::MatrixXd::Zero(n - 3, 4);
-  slewAngle = slewTorque = Eigen::VectorXd::Zero(model.slewBodies().size());
+  massExt = MatrixX<S>::Zero(nc, nc);
+  momentum = MatrixX<S>::Zero(3, nc);
+  forceExt = qdExt = qddExt = scratchExt = VectorX<S>::Zero(nc);
+  prescribedAcc = VectorX<S>::Zero(model.prescribedCount());
+  rhs = qdd = scratchQ = VectorX<S>::Zero(n);
+  massQ = MatrixX<S>::Zero(n, n);
+  flexibleRhs = MatrixX<S>::Zero(n - 3, 4);
+  slewAngle = Eigen::VectorXd::Zero(model.slewBodies().size());
+  slewTorque = VectorX<S>::Zero(model.slewBodies().size());
 }
 
 namespace {
@@ -55,7 +52,7 @@ namespace {
 // deployed mass of the deploying appendages. It is not a consequence of the
 // material's motion (the default model conserves angular momentum without it);
 // configurations ask for it with deployment_model: thesis.
-double thesisMassRate(const Model& model, const Data& d) {
+template <class S> double thesisMassRate(const Model& model, const DataT<S>& d) {
   double mass = 0, rate = 0;
   for (int k : model.deployBodies()) {
     mass += model.body(k).lineDensity() * d.body[k].length;
@@ -64,13 +61,21 @@ double thesisMassRate(const Model& model, const Data& d) {
   return mass > 0 ? rate / mass : 0.0;
 }
 
+// Whether every value (the real parts of dual numbers) is finite.
+template <class X> bool finiteValues(const Eigen::DenseBase<X>& x) {
+  return x.unaryExpr([](const typename X::Scalar& z) { return scalarValue(z); }).allFinite();
+}
+
 }  // namespace
 
-bool evaluate(const Model& model, Data& d, double t, const Eigen::Ref<const Eigen::VectorXd>& q,
-              const Eigen::Ref<const Eigen::VectorXd>& qd, const Inputs& inputs) {
+template <class S>
+bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const typename DataT<S>::Vector>& q,
+              const Eigen::Ref<const typename DataT<S>::Vector>& qd, const InputsT<S>& inputs) {
+  using Vector3 = Vec3<S>;
+  using Matrix3 = Mat3<S>;
   const int n = model.coordinateCount(), np = model.prescribedCount();
   d.t = t;
-  d.attitude = q.head<3>();
+  d.attitude = q.template head<3>();
   d.orbit = model.orbit().at(t);
   // Prescribed motion: theta and the slew angles with their rates and accelerations.
   d.qdExt.head(n) = qd;
@@ -84,10 +89,11 @@ bool evaluate(const Model& model, Data& d, double t, const Eigen::Ref<const Eige
   }
   for (int k : model.deployBodies()) {
     const BodyModel& bm = model.body(k);
-    BodyState& b = d.body[k];
+    BodyStateT<S>& b = d.body[k];
     const int col = model.deployColumn(k);
     b.length = bm.deployStartLength() + bm.deployProfile().angle(t);
-    b.lengthRate = d.qdExt(col) = bm.deployProfile().rate(t);
+    b.lengthRate = bm.deployProfile().rate(t);
+    d.qdExt(col) = b.lengthRate;
     d.prescribedAcc(col - n) = bm.deployProfile().acceleration(t);
     bm.integralsAt(b.length, b.integrals);
   }
@@ -102,12 +108,12 @@ bool evaluate(const Model& model, Data& d, double t, const Eigen::Ref<const Eige
   d.cm /= M;
   d.Nsys = -M * d.cm * d.cm.transpose();
   for (int k = 0; k < model.bodyCount(); ++k) {
-    const BodyState& b = d.body[k];
-    const Vector3d CS = b.C * b.S;
+    const BodyStateT<S>& b = d.body[k];
+    const Vector3 CS = b.C * b.S;
     d.Nsys += model.body(k).mass() * b.o * b.o.transpose() + b.o * CS.transpose() + CS * b.o.transpose() +
               b.C * b.N * b.C.transpose();
   }
-  d.inertiaSys = d.Nsys.trace() * Matrix3d::Identity() - d.Nsys;  // Eq. (2.36)
+  d.inertiaSys = d.Nsys.trace() * Matrix3::Identity() - d.Nsys;  // Eq. (2.36)
   d.l = localVertical(q(0), q(1), q(2));
 
   d.massExt.setZero();
@@ -119,7 +125,7 @@ bool evaluate(const Model& model, Data& d, double t, const Eigen::Ref<const Eige
   d.potentialElastic = 0;
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodyModel& bm = model.body(k);
-    BodyState& b = d.body[k];
+    BodyStateT<S>& b = d.body[k];
     bodyMassMatrix(bm, b);
     // Kane projection on the columns the body's motion depends on.
     const std::vector<int>& cols = model.activeColumns(k);
@@ -127,17 +133,17 @@ bool evaluate(const Model& model, Data& d, double t, const Eigen::Ref<const Eige
     for (int c = 0; c < na; ++c) b.JLa.col(c) = b.JL.col(cols[c]);
     b.MJ.noalias() = b.Mk * b.JLa;
     // Momenta of the body (local): linear, and angular about its origin.
-    Eigen::Matrix<double, 6, 1> p = Eigen::Matrix<double, 6, 1>::Zero();
-    for (int c = 0; c < na; ++c) p += b.MJ.col(c).head<6>() * d.qdExt(cols[c]);
-    const Vector3d linear = b.C * p.head<3>();
+    Eigen::Matrix<S, 6, 1> p = Eigen::Matrix<S, 6, 1>::Zero();
+    for (int c = 0; c < na; ++c) p += b.MJ.col(c).template head<6>() * d.qdExt(cols[c]);
+    const Vector3 linear = b.C * p.template head<3>();
     d.linearMomentum += linear;
-    d.angularMomentum += b.o.cross(linear) + b.C * p.tail<3>();
+    d.angularMomentum += b.o.cross(linear) + b.C * p.template tail<3>();
     b.MJJ.noalias() = b.JLa.transpose() * b.MJ;
     d.cmAccel0 += bodyForce(bm, b, d.l, d.cm, d.orbit.muOverR3);
     b.JF.noalias() = b.JLa.transpose() * b.force;
     for (int c = 0; c < na; ++c) {
       for (int r = 0; r < na; ++r) d.massExt(cols[r], cols[c]) += b.MJJ(r, c);
-      d.momentum.col(cols[c]).noalias() += b.C * b.MJ.col(c).head<3>();
+      d.momentum.col(cols[c]).noalias() += b.C * b.MJ.col(c).template head<3>();
       d.forceExt(cols[c]) += b.JF(c);
     }
     d.potentialElastic += b.elasticEnergy;
@@ -152,16 +158,16 @@ bool evaluate(const Model& model, Data& d, double t, const Eigen::Ref<const Eige
   // Applied forces: control torques.
   d.rhs = d.forceExt.head(n);
   d.rhs.noalias() -= d.massExt.topRightCorner(n, np) * d.prescribedAcc;
-  const Matrix3d E = eulerRateMatrix(q(1), q(2));
-  d.rhs.head<3>() += inputs.generalizedTorque + E.transpose() * inputs.bodyTorque;
+  const Matrix3 E = eulerRateMatrix(q(1), q(2));
+  d.rhs.template head<3>() += inputs.generalizedTorque + E.transpose() * inputs.bodyTorque;
 
   d.scratchExt.noalias() = d.massExt * d.qdExt;  // generalized momenta dT/dq_dot (and of the prescribed motion)
   if (model.spacecraft().thesisMassRate) d.rhs.noalias() -= thesisMassRate(model, d) * d.scratchExt.head(n);
 
   d.massQ = d.massExt.topLeftCorner(n, n);
-  d.ldlt.compute(d.massQ);
-  if (d.ldlt.info() != Eigen::Success || !d.ldlt.isPositive() || (d.ldlt.vectorD().array() <= 0).any()) return false;
-  d.qdd = d.ldlt.solve(d.rhs);
+  if (!d.solver.compute(d.massQ)) return false;
+  d.qdd = d.rhs;
+  d.solver.solveInPlace(d.qdd);
   d.qddExt.head(n) = d.qdd;
   d.qddExt.tail(np) = d.prescribedAcc;
   // Torque that enforces each slew: its row of the extended equations.
@@ -176,15 +182,22 @@ bool evaluate(const Model& model, Data& d, double t, const Eigen::Ref<const Eige
   d.kinetic = 0.5 * d.qdExt.dot(d.scratchExt);
   const double thetaDot = d.orbit.thetaDot;
   d.kinetic0 = 0.5 * thetaDot * thetaDot * d.massExt(n, n);
-  const double kinetic1 = thetaDot * (d.massExt.row(n).dot(d.qdExt) - d.massExt(n, n) * thetaDot);
+  const S kinetic1 = thetaDot * (d.massExt.row(n).dot(d.qdExt) - d.massExt(n, n) * thetaDot);
   d.kinetic2 = d.kinetic - kinetic1 - d.kinetic0;
   // Eq. (2.38) without the constant -mu M / R; with I = tr(N) E - N it reads
   // mu/(2 R^3) (tr N - 3 l^T N l), N the second moments about C^f.
   d.potentialGravity = 0.5 * d.orbit.muOverR3 * (d.Nsys.trace() - 3.0 * d.l.dot(d.Nsys * d.l));
   // Eq. (3.11) and its rate.
-  d.omegaLib = E * qd.head<3>();
-  d.omegaLibDot = E * d.qdd.head<3>() + eulerRateMatrixDot(q(1), q(2), qd(1), qd(2)) * qd.head<3>();
-  return d.qdd.allFinite() && std::isfinite(d.kinetic);
+  d.omegaLib = E * qd.template head<3>();
+  d.omegaLibDot = E * d.qdd.template head<3>() + eulerRateMatrixDot(q(1), q(2), qd(1), qd(2)) * qd.template head<3>();
+  return finiteValues(d.qdd) && std::isfinite(scalarValue(d.kinetic));
 }
+
+template struct DataT<double>;
+template struct DataT<DualNumber>;
+template bool evaluate(const Model&, Data&, double, const Eigen::Ref<const Eigen::VectorXd>&,
+                       const Eigen::Ref<const Eigen::VectorXd>&, const Inputs&);
+template bool evaluate(const Model&, DataT<DualNumber>&, double, const Eigen::Ref<const VectorX<DualNumber>>&,
+                       const Eigen::Ref<const VectorX<DualNumber>>&, const InputsT<DualNumber>&);
 
 }  // namespace orbiflex

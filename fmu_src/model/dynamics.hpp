@@ -5,85 +5,107 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "dual.hpp"
 #include "model.hpp"
+#include "positive_solver.hpp"
 
 namespace orbiflex {
 
+// The equations of motion are written once for a scalar S: double, or the
+// dual number that carries a directional derivative along the states and
+// inputs (linearization.hpp). Time and what depends on it alone (orbit,
+// prescribed motion, deployed lengths and their shape integrals) stay double.
+template <class S> using VectorX = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+template <class S> using MatrixX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+using DualNumber = Dual<double>;
+
 // Inputs of the FMU: generalized torques on (pitch, roll, yaw) and a
 // body-frame torque on B_c, both N m.
-struct Inputs {
-  Eigen::Vector3d generalizedTorque = Eigen::Vector3d::Zero();
-  Eigen::Vector3d bodyTorque = Eigen::Vector3d::Zero();
+template <class S> struct InputsT {
+  Eigen::Matrix<S, 3, 1> generalizedTorque = Eigen::Matrix<S, 3, 1>::Zero();
+  Eigen::Matrix<S, 3, 1> bodyTorque = Eigen::Matrix<S, 3, 1>::Zero();
 };
+using Inputs = InputsT<double>;
 
 // Per-body kinematic workspace (F_c components unless "local"). The body's
 // deformation coordinates zeta = (eta, c): modal states and thermal amplitudes.
-struct BodyState {
-  Eigen::Matrix3d C;        // body frame -> F_c
-  Eigen::Vector3d o;        // frame origin relative to O_c
-  Eigen::MatrixXd JV, JW;   // 3 x (n+1): partial velocities of the origin and angular velocity
-  Eigen::Vector3d V, W;     // inertial velocity of the origin, inertial angular velocity
-  Eigen::Vector3d A0, alpha0;  // their accelerations with q_dd = theta_dd = 0
-  Eigen::Vector3d S;        // local ∫ u dm, u = rho + Phi eta
-  Eigen::Matrix3d N;        // local ∫ u u^T dm
-  std::vector<Eigen::Matrix3d> P;  // local ∫ Phi_r u^T dm
-  Eigen::VectorXd zeta, zetaDot, zetaAcc0;  // deformation, its rate, its acceleration with q_dd = 0
+// (T: the scalar; S is the first shape integral.)
+template <class T> struct BodyStateT {
+  using Vector3 = Eigen::Matrix<T, 3, 1>;
+  using Matrix3 = Eigen::Matrix<T, 3, 3>;
+  Matrix3 C;                // body frame -> F_c
+  Vector3 o;                // frame origin relative to O_c
+  MatrixX<T> JV, JW;        // 3 x (n+1): partial velocities of the origin and angular velocity
+  Vector3 V, W;             // inertial velocity of the origin, inertial angular velocity
+  Vector3 A0, alpha0;       // their accelerations with q_dd = theta_dd = 0
+  Vector3 S;                // local ∫ u dm, u = rho + Phi eta
+  Matrix3 N;                // local ∫ u u^T dm
+  std::vector<Matrix3> P;   // local ∫ Phi_r u^T dm
+  VectorX<T> zeta, zetaDot, zetaAcc0;  // deformation, its rate, its acceleration with q_dd = 0
   ShapeIntegrals integrals;  // current shape integrals of a deploying body
   double length = 0, lengthRate = 0;  // current length of a deploying body and its rate
-  Eigen::Vector3d sun;      // local direction cosines of the sun (Eq. 2.8)
-  Eigen::MatrixXd JL;       // (6+nz) x (n+P): local partial velocities (V, Omega, zeta_dot)
-  Eigen::MatrixXd JLa;      // JL restricted to Model::activeColumns (the rest is zero)
-  Eigen::MatrixXd Mk, MJ;   // body mass matrix (local) and Mk * JLa
-  Eigen::MatrixXd MJJ;      // JLa^T Mk JLa
-  Eigen::VectorXd JF;       // JLa^T force
-  Eigen::VectorXd force;    // (6+n_k): gravity-gradient force minus velocity-dependent inertia force
-  double elasticEnergy = 0; // Eq. (2.40) of the body
+  Vector3 sun;              // local direction cosines of the sun (Eq. 2.8)
+  MatrixX<T> JL;            // (6+nz) x (n+P): local partial velocities (V, Omega, zeta_dot)
+  MatrixX<T> JLa;           // JL restricted to Model::activeColumns (the rest is zero)
+  MatrixX<T> Mk, MJ;        // body mass matrix (local) and Mk * JLa
+  MatrixX<T> MJJ;           // JLa^T Mk JLa
+  VectorX<T> JF;            // JLa^T force
+  VectorX<T> force;         // (6+n_k): gravity-gradient force minus velocity-dependent inertia force
+  T elasticEnergy = 0;      // Eq. (2.40) of the body
 };
+using BodyState = BodyStateT<double>;
 
 // Per-instance workspace (DESIGN §2: the Data of Model/Data). Sized once.
-struct Data {
-  explicit Data(const Model& model);
+template <class S> struct DataT {
+  using Scalar = S;
+  using Vector = VectorX<S>;
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+  using Matrix3 = Eigen::Matrix<S, 3, 3>;
+  explicit DataT(const Model& model);
 
-  std::vector<BodyState> body;
+  std::vector<BodyStateT<S>> body;
   // Over the extended coordinates (q, theta, slew angles), P = prescribedCount():
-  Eigen::MatrixXd massExt;    // (n+P)^2 mass matrix, centre-of-mass corrected
-  Eigen::MatrixXd momentum;   // 3 x (n+P): Σ ∫ partial velocities dm = M ∂v_cm/∂q_d
-  Eigen::Vector3d cmAccel0;   // Σ ∫ a0 dm
-  Eigen::VectorXd forceExt;   // (n+P) generalized forces, all but the acceleration terms
-  Eigen::VectorXd qdExt, qddExt;  // (q_d, theta_d, slew rates) and accelerations
-  Eigen::VectorXd prescribedAcc;  // (theta_dd, slew accelerations)
-  Eigen::VectorXd rhs, qdd, scratchQ, scratchExt;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt;
-  Eigen::MatrixXd massQ;      // n x n
+  MatrixX<S> massExt;         // (n+P)^2 mass matrix, centre-of-mass corrected
+  MatrixX<S> momentum;        // 3 x (n+P): Σ ∫ partial velocities dm = M ∂v_cm/∂q_d
+  Vector3 cmAccel0;           // Σ ∫ a0 dm
+  Vector forceExt;            // (n+P) generalized forces, all but the acceleration terms
+  Vector qdExt, qddExt;       // (q_d, theta_d, slew rates) and accelerations
+  Vector prescribedAcc;       // (theta_dd, slew accelerations)
+  Vector rhs, qdd, scratchQ, scratchExt;
+  PositiveSolver<S> solver;   // of massQ
+  MatrixX<S> massQ;           // n x n
   // Eq. (5.8a): the dynamics reduced to the librational coordinates,
   // M~ q_r_dd + F~ = Q_r, from the states alone (no control torque in F~);
   // formed on request by reducedDynamics().
   bool reducedValid = false;
-  Inputs inputs;
-  Eigen::Vector3d attitude = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d fltMass;
-  Eigen::Vector3d fltForce;
-  Eigen::LDLT<Eigen::MatrixXd> ldltFlexible;
-  Eigen::MatrixXd flexibleRhs;  // (n-3) x 4: [M_fr  F_f]
+  InputsT<S> inputs;
+  Vector3 attitude = Vector3::Zero();
+  Matrix3 fltMass;
+  Vector3 fltForce;
+  PositiveSolver<S> solverFlexible;
+  MatrixX<S> flexibleRhs;     // (n-3) x 4: [M_fr  F_f]
 
   // Results of the last evaluation.
   double t = 0;
   OrbitState orbit{};
-  Eigen::Vector3d l, sun, cm, omegaLib, omegaLibDot;  // sun: F_c components
-  Eigen::Vector3d linearMomentum, angularMomentum;     // about O_c in F_c; then about C^f in F_s
-  Eigen::VectorXd slewAngle, slewTorque;             // per slewing body
-  Eigen::Matrix3d Nsys, inertiaSys;
-  double kinetic = 0, kinetic2 = 0, kinetic0 = 0, potentialGravity = 0, potentialElastic = 0;
+  Vector3 l, sun, cm, omegaLib, omegaLibDot;  // sun: F_c components
+  Vector3 linearMomentum, angularMomentum;    // about O_c in F_c; then about C^f in F_s
+  Eigen::VectorXd slewAngle;                  // per slewing body
+  Vector slewTorque;
+  Matrix3 Nsys, inertiaSys;
+  S kinetic = 0, kinetic2 = 0, kinetic0 = 0, potentialGravity = 0, potentialElastic = 0;
 };
+using Data = DataT<double>;
 
 // Assembles M and the generalized forces at (t, q, q_d) and solves for q_dd.
 // Returns false when the mass matrix is not positive definite or a result is
-// not finite (the caller reports it).
-bool evaluate(const Model& model, Data& data, double t, const Eigen::Ref<const Eigen::VectorXd>& q,
-              const Eigen::Ref<const Eigen::VectorXd>& qd, const Inputs& inputs);
+// not finite (the caller reports it). Instantiated for double and DualNumber.
+template <class S>
+bool evaluate(const Model& model, DataT<S>& data, double t, const Eigen::Ref<const typename DataT<S>::Vector>& q,
+              const Eigen::Ref<const typename DataT<S>::Vector>& qd, const InputsT<S>& inputs);
 
 // Forms Data::fltMass and fltForce from the last evaluation (Eq. 5.8a).
-void reducedDynamics(const Model& model, Data& data);
+template <class S> void reducedDynamics(const Model& model, DataT<S>& data);
 
 // Times (after `after`) where a constant-rate deployment starts or stops, or
 // +infinity: there the length rate jumps and the material's momentum with it.

@@ -4,20 +4,17 @@
 
 namespace orbiflex {
 
-using Eigen::Matrix3d;
-using Eigen::Vector3d;
-
 namespace {
 
 // Thermal amplitudes c = s_axis / l* of body k from its local sun direction s
 // (Eq. 2.17), their partial velocities and their acceleration with q_dd = 0.
 // The sun is fixed in inertial space, so s_dot = s x Omega (local components).
-void thermalAmplitudes(const BodyModel& bm, BodyState& b) {
+template <class S> void thermalAmplitudes(const BodyModel& bm, BodyStateT<S>& b) {
   const int nk = bm.modeCount();
   if (bm.thermalCount() == 0) return;
-  const Vector3d W = b.C.transpose() * b.W, alpha0 = b.C.transpose() * b.alpha0;
-  const Vector3d sDot = b.sun.cross(W);
-  const Vector3d sAcc0 = sDot.cross(W) + b.sun.cross(alpha0);
+  const Vec3<S> W = b.C.transpose() * b.W, alpha0 = b.C.transpose() * b.alpha0;
+  const Vec3<S> sDot = b.sun.cross(W);
+  const Vec3<S> sAcc0 = sDot.cross(W) + b.sun.cross(alpha0);
   const double k = 1.0 / bm.thermalLength();
   for (int r = 0; r < bm.thermalCount(); ++r) {
     const int a = bm.thermalAxis(r);
@@ -33,7 +30,7 @@ void thermalAmplitudes(const BodyModel& bm, BodyState& b) {
 // Coefficients of the material velocity fields of a deploying body (Eq. 4.7):
 // e_x moves at l_d, G_r at l_d eta_r / l (partial velocity eta_r / l in the
 // length column); the acceleration adds 2 (l_d/l) eta_d_r G_r + (l_d/l)^2 eta_r H_r.
-void deploymentRates(const Model& model, int k, const BodyModel& bm, BodyState& b) {
+template <class S> void deploymentRates(const Model& model, int k, const BodyModel& bm, BodyStateT<S>& b) {
   const int n = bm.modeCount(), e = bm.deployFirstColumn(), col = model.deployColumn(k);
   const double rate = b.lengthRate / b.length;
   b.zetaDot(e) = b.lengthRate;
@@ -53,16 +50,19 @@ void deploymentRates(const Model& model, int k, const BodyModel& bm, BodyState& 
 //   o_k = o_p + C_p (a + Phi_p(a) zeta_p)                             (Eq. 2.9)
 //   C_k = C_p Rz(th_z) Ry(th_y) Rx(th_x) R_k Rslew(mu),  th = Theta_p(a) zeta_p  (Eqs. 2.30-2.32)
 // with velocities and the velocity-dependent parts of the accelerations.
-void frameKinematics(const Model& model, Data& d, const Eigen::Ref<const Eigen::VectorXd>& q,
-                     const Eigen::Ref<const Eigen::VectorXd>& qd) {
+template <class S>
+void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const VectorX<S>>& q,
+                     const Eigen::Ref<const VectorX<S>>& qd) {
+  using Vector3 = Vec3<S>;
+  using Matrix3 = Mat3<S>;
   const int n = model.coordinateCount();
-  const Matrix3d E = eulerRateMatrix(q(1), q(2));
-  const Matrix3d dE = eulerRateMatrixDot(q(1), q(2), qd(1), qd(2));
-  Vector3d betaDot = qd.head<3>();
+  const Matrix3 E = eulerRateMatrix(q(1), q(2));
+  const Matrix3 dE = eulerRateMatrixDot(q(1), q(2), qd(1), qd(2));
+  Vector3 betaDot = qd.template head<3>();
   betaDot(0) += d.orbit.thetaDot;
 
   for (int k : model.treeOrder()) {
-    BodyState& b = d.body[k];
+    BodyStateT<S>& b = d.body[k];
     const BodyModel& bm = model.body(k);
     const int nk = bm.modeCount();
     if (k == 0) {
@@ -70,7 +70,7 @@ void frameKinematics(const Model& model, Data& d, const Eigen::Ref<const Eigen::
       b.o.setZero();
       b.JV.setZero();
       b.JW.setZero();
-      b.JW.leftCols<3>() = E;
+      b.JW.template leftCols<3>() = E;
       b.JW.col(n) = E.col(0);  // theta_d acts like pitch_d
       b.V.setZero();
       b.W = E * betaDot;
@@ -78,22 +78,22 @@ void frameKinematics(const Model& model, Data& d, const Eigen::Ref<const Eigen::
       b.alpha0 = dE * betaDot;
     } else {
       const Joint& j = model.joint(k);
-      const BodyState& p = d.body[j.parent];
+      const BodyStateT<S>& p = d.body[j.parent];
       const int np = model.body(j.parent).shapeCount();
-      const Vector3d x = p.C * (j.attach + j.attachDisplacement * p.zeta);
-      const Vector3d th = j.attachRotation * p.zeta, thd = j.attachRotation * p.zetaDot;
-      const Matrix3d Rz = rotZ(th(2)), Ry = rotY(th(1)), Rx = rotX(th(0));
-      const Matrix3d RzRy = Rz * Ry;
+      const Vector3 x = p.C * (j.attach + j.attachDisplacement * p.zeta);
+      const Vector3 th = j.attachRotation * p.zeta, thd = j.attachRotation * p.zetaDot;
+      const Matrix3 Rz = rotZ(th(2)), Ry = rotY(th(1)), Rx = rotX(th(0));
+      const Matrix3 RzRy = Rz * Ry;
       // Columns of the rate matrix of Rz Ry Rx: omega_F = gx th_x' + gy th_y' + gz th_z' (parent frame).
-      Matrix3d G;
+      Matrix3 G;
       G.col(0) = RzRy.col(0);
       G.col(1) = Rz.col(1);
-      G.col(2) = Vector3d::UnitZ();
-      const Vector3d omegaF = G * thd;
-      const Vector3d wz = G.col(2) * thd(2), wzy = wz + G.col(1) * thd(1);
-      const Vector3d omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0)) +
+      G.col(2) = Vector3::UnitZ();
+      const Vector3 omegaF = G * thd;
+      const Vector3 wz = G.col(2) * thd(2), wzy = wz + G.col(1) * thd(1);
+      const Vector3 omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0)) +
                                   G * (j.attachRotation * p.zetaAcc0);
-      const Vector3d jointVel = p.C * (j.attachDisplacement * p.zetaDot);
+      const Vector3 jointVel = p.C * (j.attachDisplacement * p.zetaDot);
       const auto Jzeta = p.JL.bottomRows(np);
 
       b.C = p.C * RzRy * Rx * j.rigidOrientation;
@@ -116,14 +116,14 @@ void frameKinematics(const Model& model, Data& d, const Eigen::Ref<const Eigen::
       if (col >= 0) {  // prescribed rotation about the body's own axis (Eq. 2.1's mu)
         const int axis = model.spacecraft().bodies[k].slew.axis;
         b.C = b.C * rotAxis(axis, model.slew(k).angle(d.t));
-        const Vector3d e = b.C.col(axis);
+        const Vector3 e = b.C.col(axis);
         b.JW.col(col) += e;
         b.alpha0 += b.W.cross(e * d.qdExt(col));
         b.W += e * d.qdExt(col);
       }
     }
-    b.JL.topRows<3>().noalias() = b.C.transpose() * b.JV;
-    b.JL.middleRows<3>(3).noalias() = b.C.transpose() * b.JW;
+    b.JL.template topRows<3>().noalias() = b.C.transpose() * b.JV;
+    b.JL.template middleRows<3>(3).noalias() = b.C.transpose() * b.JW;
     b.sun.noalias() = b.C.transpose() * d.sun;
     b.zeta.head(nk) = q.segment(model.offset(k), nk);
     b.zetaDot.head(nk) = qd.segment(model.offset(k), nk);
@@ -134,13 +134,18 @@ void frameKinematics(const Model& model, Data& d, const Eigen::Ref<const Eigen::
     const int nz = bm.shapeCount();
     const ShapeIntegrals& I = integralsOf(bm, b);
     b.S = I.S0 + I.S1 * b.zeta;
-    b.N = I.N0;
+    b.N = I.N0.cast<S>();
     for (int r = 0; r < nz; ++r) {
-      b.P[r] = I.P0[r];
+      b.P[r] = I.P0[r].cast<S>();
       for (int s = 0; s < nz; ++s) b.P[r] += b.zeta(s) * I.Q[r * nz + s];
     }
     for (int r = 0; r < nz; ++r) b.N += b.zeta(r) * (I.P0[r].transpose() + b.P[r]);
   }
 }
+
+template void frameKinematics(const Model&, Data&, const Eigen::Ref<const Eigen::VectorXd>&,
+                              const Eigen::Ref<const Eigen::VectorXd>&);
+template void frameKinematics(const Model&, DataT<DualNumber>&, const Eigen::Ref<const VectorX<DualNumber>>&,
+                              const Eigen::Ref<const VectorX<DualNumber>>&);
 
 }  // namespace orbiflex

@@ -11,13 +11,14 @@
 namespace orbiflex {
 
 // The shape integrals in force: a deploying body's change with its length.
-inline const ShapeIntegrals& integralsOf(const BodyModel& bm, const BodyState& b) {
+template <class S> const ShapeIntegrals& integralsOf(const BodyModel& bm, const BodyStateT<S>& b) {
   return bm.deploying() ? b.integrals : bm.integrals();
 }
 
 // Fills Data::body for (q, q_d); Data::orbit, sun, qdExt and the deploying
 // bodies' lengths must be set for the present time.
-void frameKinematics(const Model& model, Data& d, const Eigen::Ref<const Eigen::VectorXd>& q,
-                     const Eigen::Ref<const Eigen::VectorXd>& qd);
+template <class S>
+void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const VectorX<S>>& q,
+                     const Eigen::Ref<const VectorX<S>>& qd);
 
 }  // namespace orbiflex

@@ -1,6 +1,6 @@
 // Rotation matrices and attitude kinematics (thesis §2.2.3, §2.4.1).
-// Templated on the scalar so that the automatic-differentiation test path
-// (tests/cpp) uses the very same definitions.
+// Templated on the scalar: the equations of motion run on doubles and on
+// dual numbers (linearization.hpp), the slow test path (tests/cpp) on nested ones.
 #pragma once
 #include <Eigen/Dense>
 #include <cmath>
@@ -45,12 +45,13 @@ template <class S> Mat3<S> eulerRateMatrix(const S& roll, const S& yaw) {
 
 // Time derivative of eulerRateMatrix (its pitch column's rate is included
 // through roll and yaw only, since E does not depend on pitch).
-inline Eigen::Matrix3d eulerRateMatrixDot(double roll, double yaw, double rollRate, double yawRate) {
-  const double cr = std::cos(roll), sr = std::sin(roll), cy = std::cos(yaw), sy = std::sin(yaw);
-  Eigen::Matrix3d d;
-  d << -sr * cy * rollRate - cr * sy * yawRate, -cy * yawRate, 0,
-       -cr * rollRate,                          0,            0,
-       -sr * sy * rollRate + cr * cy * yawRate, -sy * yawRate, 0;
+template <class S> Mat3<S> eulerRateMatrixDot(const S& roll, const S& yaw, const S& rollRate, const S& yawRate) {
+  using std::cos; using std::sin;
+  const S cr = cos(roll), sr = sin(roll), cy = cos(yaw), sy = sin(yaw);
+  Mat3<S> d;
+  d << -sr * cy * rollRate - cr * sy * yawRate, -cy * yawRate, S(0),
+       -cr * rollRate,                          S(0),          S(0),
+       -sr * sy * rollRate + cr * cy * yawRate, -sy * yawRate, S(0);
   return d;
 }
 
@@ -73,15 +74,15 @@ template <class S> Vec3<S> localVertical(const S& pitch, const S& roll, const S&
                  cos(pitch) * sin(roll) * sin(yaw) - sin(pitch) * cos(yaw));
 }
 
-inline Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v(2), v(1), v(2), 0, -v(0), -v(1), v(0), 0;
+template <class S> Mat3<S> skew(const Vec3<S>& v) {
+  Mat3<S> s;
+  s << S(0), -v(2), v(1), v(2), S(0), -v(0), -v(1), v(0), S(0);
   return s;
 }
 
 // For Y = ∫ v u^T dm this is ∫ u × v dm (components: Y32-Y23, Y13-Y31, Y21-Y12).
-inline Eigen::Vector3d axial(const Eigen::Matrix3d& y) {
-  return Eigen::Vector3d(y(2, 1) - y(1, 2), y(0, 2) - y(2, 0), y(1, 0) - y(0, 1));
+template <class S> Vec3<S> axial(const Mat3<S>& y) {
+  return Vec3<S>(y(2, 1) - y(1, 2), y(0, 2) - y(2, 0), y(1, 0) - y(0, 1));
 }
 
 }  // namespace orbiflex

@@ -381,7 +381,9 @@ double& parameter(Spacecraft& sc, const Variable& v) {
   }
 }
 
-double outputValue(const Model& model, const Data& d, const Eigen::VectorXd& x, const Variable& v) {
+template <class S>
+S outputValue(const Model& model, const DataT<S>& d, const VectorX<S>& x, const Variable& v) {
+  using Vector3 = Vec3<S>;
   switch (v.output) {
     case OutputKind::TrueAnomaly: return d.orbit.theta;
     case OutputKind::OrbitCount: return (d.orbit.theta - model.spacecraft().orbit.trueAnomalyStart) / (2 * M_PI);
@@ -402,16 +404,16 @@ double outputValue(const Model& model, const Data& d, const Eigen::VectorXd& x, 
     case OutputKind::SlewPower: {
       const auto& slewing = model.slewBodies();
       const int s = static_cast<int>(std::find(slewing.begin(), slewing.end(), v.index) - slewing.begin());
-      if (v.output == OutputKind::SlewAngle) return d.slewAngle(s);
-      return v.output == OutputKind::SlewTorque ? d.slewTorque(s) : d.slewTorque(s) * d.qdExt(model.slewColumn(v.index));
+      if (v.output == OutputKind::SlewAngle) return S(d.slewAngle(s));
+      return v.output == OutputKind::SlewTorque ? d.slewTorque(s) : S(d.slewTorque(s) * d.qdExt(model.slewColumn(v.index)));
     }
     case OutputKind::Pointing: {
       const auto& pt = model.spacecraft().pointing;
-      const BodyState& tip = d.body[pt.tip];
-      const Eigen::Vector3d local = model.body(pt.tip).tipPoint() + model.body(pt.tip).tipShape() * tip.zeta;
-      const Eigen::Vector3d origin = pt.fromCentreOfMass ? d.cm : d.body[pt.base].o;
-      const Eigen::Vector3d s = attitudeMatrix(x(0), x(1), x(2)) * (tip.o + tip.C * local - origin);
-      const Eigen::Vector3d error = pt.target - s;  // Eq. (4.5)
+      const BodyStateT<S>& tip = d.body[pt.tip];
+      const Vector3 local = model.body(pt.tip).tipPoint() + model.body(pt.tip).tipShape() * tip.zeta;
+      const Vector3 origin = pt.fromCentreOfMass ? d.cm : d.body[pt.base].o;
+      const Vector3 s = attitudeMatrix(x(0), x(1), x(2)) * (tip.o + tip.C * local - origin);
+      const Vector3 error = pt.target - s;  // Eq. (4.5)
       return v.i < 3 ? error(v.i) : error.norm();
     }
     case OutputKind::TipY:
@@ -429,5 +431,8 @@ double outputValue(const Model& model, const Data& d, const Eigen::VectorXd& x, 
   }
   return 0;
 }
+
+template double outputValue(const Model&, const Data&, const Eigen::VectorXd&, const Variable&);
+template DualNumber outputValue(const Model&, const DataT<DualNumber>&, const VectorX<DualNumber>&, const Variable&);
 
 }  // namespace orbiflex

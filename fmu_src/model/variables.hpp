@@ -62,7 +62,9 @@ class VariableTable {
 
 // The spacecraft number a parameter stands for.
 double& parameter(Spacecraft& sc, const Variable& v);
-// An output's value from the last evaluation (data) at the state x.
-double outputValue(const Model& model, const Data& data, const Eigen::VectorXd& x, const Variable& v);
+// An output's value from the last evaluation (data) at the state x; with
+// dual numbers, its directional derivative too. Instantiated for double and DualNumber.
+template <class S>
+S outputValue(const Model& model, const DataT<S>& data, const VectorX<S>& x, const Variable& v);
 
 }  // namespace orbiflex

@@ -4,6 +4,9 @@
 //   allocations CONFIG.json           heap allocations per evaluation
 //   modes                             boundary conditions of the mode shapes
 //   bench CONFIG.json                 microseconds per evaluation of the core
+//   jacobian CONFIG.json [SAMPLES]    directional derivatives by automatic differentiation
+//                                     vs central differences and vs the Lagrangian's M
+//   tangent-bench CONFIG.json         microseconds and allocations per directional derivative
 //   slew T0 A0 T1 A1 ... at T ...     a table slew's angle, rate and acceleration
 #include <Eigen/Dense>
 #include <atomic>
@@ -15,12 +18,14 @@
 #include <random>
 #include <string>
 
-#include "dual.hpp"
+#include "model/dual.hpp"
 #include "model/dynamics.hpp"
+#include "model/linearization.hpp"
 #include "model/model.hpp"
 #include "model/modes.hpp"
 #include "model/rotation.hpp"
 #include "model/sun.hpp"
+#include "model/variables.hpp"
 
 static std::atomic<long> gAllocations{0};
 void* operator new(std::size_t size) {
@@ -375,6 +380,173 @@ int benchmark(const Model& model) {
   return 0;
 }
 
+// The state derivatives and every output at (t, x, u), in the order of
+// TangentModel's stateDerivative() then `outputs`.
+VectorXd plantFunction(const Model& model, Data& data, const std::vector<const Variable*>& outputs, double t,
+                       const VectorXd& x, const Inputs& in) {
+  const int n = model.coordinateCount();
+  if (!evaluate(model, data, t, x.head(n), x.tail(n), in)) throw std::runtime_error("evaluation failed");
+  reducedDynamics(model, data);
+  VectorXd y(2 * n + outputs.size());
+  y << x.tail(n), data.qdd, VectorXd::Zero(outputs.size());
+  for (std::size_t i = 0; i < outputs.size(); ++i) y(2 * n + i) = outputValue(model, data, x, *outputs[i]);
+  return y;
+}
+
+// Unit direction j of (x, u): a state for j < 2n, else an input.
+void unitDirection(int n, int j, double size, VectorXd& dx, Inputs& du) {
+  dx.setZero(2 * n);
+  du = Inputs{};
+  if (j < 2 * n) dx(j) = size;
+  else if (j < 2 * n + 3) du.generalizedTorque(j - 2 * n) = size;
+  else du.bodyTorque(j - 2 * n - 3) = size;
+}
+
+// Exact directional derivatives along every state and input against
+// Richardson-extrapolated central differences (steps h and h/2, error
+// O(h^4)) with h = 1e-3 of the state's size (its value, at least its
+// nominal; inputs 1e-3 N m): truncation ~1e-12, rounding ~1e-13 |f_i| / r_i.
+// Errors per entry are |AD - FD| h_j / r_i, r_i the largest change |J_ij| h_j
+// of row i over all directions (the row's scale), but at least 1e-7 F_i and
+// 1e-15 (SI), F_i the largest |f| of the row's quantity (all components of
+// M~, of the inertia, ...): below that a change is rounding (the
+// differences' own is about 1e-16 F_i; a derivative that is zero by symmetry
+// comes out of AD as a residue like 1e-23). Rows that AD finds identically
+// zero report the largest finite-difference change instead, relative to
+// max(F_i, 1). The AD derivatives with respect to the
+// generalized torques are M^-1 e_i: checked against the mass matrix of the
+// differentiated Lagrangian (slowEquations).
+int jacobianCheck(const Model& model, int samples) {
+  std::mt19937 rng(20261213);
+  const VariableTable table(model);
+  const int n = model.coordinateCount(), nx = 2 * n, nk = nx + 6;
+  std::vector<const Variable*> outputs;
+  VectorXd nominal = VectorXd::Ones(nk);
+  std::vector<std::string> rowName(nx), colName(nk);
+  std::vector<int> quantity(nx);  // rows of one quantity: state derivatives each alone, outputs by kind and body
+  for (int i = 0; i < nx; ++i) quantity[i] = -1 - i;
+  for (const Variable& v : table.all()) {
+    if (v.binding == Binding::Output) outputs.push_back(&v);
+    if (v.binding == Binding::State) {
+      nominal(v.index) = v.nominal;
+      colName[v.index] = v.name;
+    }
+    if (v.binding == Binding::Input) colName[nx + v.index] = v.name;
+    if (v.binding == Binding::Derivative) rowName[v.index] = v.name;
+  }
+  for (const Variable* v : outputs) {
+    rowName.push_back(v->name);
+    quantity.push_back(static_cast<int>(v->output) * model.bodyCount() + v->index);
+  }
+  const int m = nx + static_cast<int>(outputs.size());
+  Data data(model);
+  TangentModel tangent(model);
+  for (int sample = 0; sample < samples; ++sample) {
+    VectorXd q, qd, dx;
+    Inputs in, du;
+    double t;
+    randomState(model, rng, q, qd, in, t);
+    VectorXd x(nx);
+    x << q, qd;
+    MatrixXd ad(m, nk), fd(m, nk);
+    const VectorXd f0 = plantFunction(model, data, outputs, t, x, in);
+    VectorXd magnitude = VectorXd::Zero(m);  // F_i
+    for (int i = 0; i < m; ++i)
+      for (int k = 0; k < m; ++k)
+        if (quantity[k] == quantity[i]) magnitude(i) = std::max(magnitude(i), std::abs(f0(k)));
+    bool ok = true;
+    for (int j = 0; j < nk; ++j) {
+      const double h = 1e-3 * std::max(nominal(j), j < nx ? std::abs(x(j)) : 1.0);
+      unitDirection(n, j, 1.0, dx, du);
+      ok = tangent.directional(model, t, x, in, dx, du) && ok;
+      ad.col(j).head(nx) = tangent.stateDerivative();
+      for (std::size_t i = 0; i < outputs.size(); ++i) ad(nx + i, j) = tangent.output(model, *outputs[i]);
+      auto centralDifference = [&](double step) {
+        unitDirection(n, j, step, dx, du);
+        Inputs plus = in, minus = in;
+        plus.generalizedTorque += du.generalizedTorque;
+        plus.bodyTorque += du.bodyTorque;
+        minus.generalizedTorque -= du.generalizedTorque;
+        minus.bodyTorque -= du.bodyTorque;
+        return VectorXd((plantFunction(model, data, outputs, t, x + dx, plus) -
+                         plantFunction(model, data, outputs, t, x - dx, minus)) / (2 * step));
+      };
+      fd.col(j) = (4.0 * centralDifference(0.5 * h) - centralDifference(h)) / 3.0;
+      ad.col(j) *= h;  // both as changes over the step
+      fd.col(j) *= h;
+    }
+    double maxError = 0, zeroRowChange = 0;
+    int wi = 0, wj = 0, zeroRows = 0;
+    for (int i = 0; i < m; ++i) {
+      const double rowChange = ad.row(i).cwiseAbs().maxCoeff();
+      const double rowScale = std::max({rowChange, 1e-7 * magnitude(i), 1e-15});
+      if (rowChange == 0) {
+        ++zeroRows;
+        zeroRowChange = std::max(zeroRowChange, fd.row(i).cwiseAbs().maxCoeff() / std::max(magnitude(i), 1.0));
+        continue;
+      }
+      for (int j = 0; j < nk; ++j) {
+        const double e = std::abs(ad(i, j) - fd(i, j)) / rowScale;
+        if (e > maxError) {
+          maxError = e;
+          wi = i;
+          wj = j;
+        }
+      }
+    }
+    // M (d q_dd / d Q_i) = e_i with the Lagrangian's M.
+    MatrixXd Mslow;
+    VectorXd rhsSlow;
+    slowEquations(model, t, q, qd, in, Mslow, rhsSlow);
+    double inputError = 0;
+    for (int i = 0; i < 3; ++i) {
+      unitDirection(n, nx + i, 1.0, dx, du);
+      tangent.directional(model, t, x, in, dx, du);
+      const VectorXd residual = Mslow * tangent.stateDerivative().tail(n) - VectorXd::Unit(n, i);
+      inputError = std::max(inputError, residual.cwiseAbs().maxCoeff());
+    }
+    std::printf("{\"sample\": %d, \"ok\": %s, \"directions\": %d, \"unknowns\": %d, \"max_error\": %.3e, "
+                "\"worst_unknown\": \"%s\", \"worst_known\": \"%s\", \"zero_rows\": %d, \"zero_row_change\": %.3e, "
+                "\"input_error\": %.3e}\n",
+                sample, ok ? "true" : "false", nk, m, maxError, rowName[wi].c_str(), colName[wj].c_str(), zeroRows,
+                zeroRowChange, inputError);
+  }
+  return 0;
+}
+
+// Microseconds and heap allocations per directional derivative (all states and outputs).
+int tangentBenchmark(const Model& model) {
+  std::mt19937 rng(11);
+  const VariableTable table(model);
+  TangentModel tangent(model);
+  const int n = model.coordinateCount();
+  VectorXd q, qd, dx;
+  Inputs in, du;
+  double t;
+  randomState(model, rng, q, qd, in, t);
+  VectorXd x(2 * n);
+  x << q, qd;
+  unitDirection(n, 1, 1.0, dx, du);
+  tangent.directional(model, t, x, in, dx, du);
+  const int reps = 5000;
+  const long before = gAllocations.load();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < reps; ++i) {
+    unitDirection(n, i % (2 * n + 6), 1.0, dx, du);
+    tangent.directional(model, t + 1e-3 * i, x, in, dx, du);
+  }
+  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / reps;
+  const long allocations = gAllocations.load() - before;
+  double sink = 0;
+  const long beforeOutputs = gAllocations.load();
+  for (const Variable& v : table.all())
+    if (v.binding == Binding::Output) sink += tangent.output(model, v);
+  std::printf("{\"coordinates\": %d, \"microseconds_per_direction\": %.3f, \"allocations_per_direction\": %.3f, "
+              "\"allocations_all_outputs\": %ld, \"sink\": %g}\n",
+              n, us, static_cast<double>(allocations) / reps, gAllocations.load() - beforeOutputs, sink);
+  return 0;
+}
+
 // Angle, rate and acceleration of a table slew at the given times.
 int slewCheck(int argc, char** argv) {
   SlewSpec spec;
@@ -416,13 +588,15 @@ int main(int argc, char** argv) {
     if (what == "modes") return check::modesCheck();
     if (what == "slew") return check::slewCheck(argc, argv);
     if (argc < 3) {
-      std::fprintf(stderr, "usage: orbiflex-check lagrangian|allocations|bench CONFIG.json [SAMPLES] | modes\n");
+      std::fprintf(stderr, "usage: orbiflex-check lagrangian|allocations|bench|jacobian|tangent-bench CONFIG.json [SAMPLES] | modes\n");
       return 2;
     }
     const Model model(readSpacecraft(argv[2]));
     if (what == "lagrangian") return check::lagrangianCheck(model, argc > 3 ? std::atoi(argv[3]) : 3);
     if (what == "allocations") return check::allocationCheck(model);
     if (what == "bench") return check::benchmark(model);
+    if (what == "jacobian") return check::jacobianCheck(model, argc > 3 ? std::atoi(argv[3]) : 2);
+    if (what == "tangent-bench") return check::tangentBenchmark(model);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;

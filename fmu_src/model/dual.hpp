@@ -1,12 +1,14 @@
-// Forward-mode dual numbers a + b eps (eps^2 = 0). Nesting Dual<Dual<double>>
-// gives exact second derivatives; the slow reference path uses them to
-// differentiate the Lagrangian (DESIGN §4.4).
+// Forward-mode dual numbers a + b eps (eps^2 = 0). Dual<double> carries one
+// directional derivative through the equations of motion (linearization.hpp);
+// nesting Dual<Dual<double>> gives exact second derivatives, with which the
+// slow test path differentiates the Lagrangian (DESIGN §4.4).
 #pragma once
+#include <Eigen/Core>
 #include <cmath>
 
-#include "model/slew.hpp"
+#include "slew.hpp"
 
-namespace orbiflex::check {
+namespace orbiflex {
 
 template <class T>
 struct Dual {
@@ -30,12 +32,20 @@ template <class T> Dual<T> operator-(double a, const Dual<T>& b) { return {a - b
 template <class T> Dual<T> operator*(const Dual<T>& a, double b) { return {a.v * b, a.d * b}; }
 template <class T> Dual<T> operator*(double a, const Dual<T>& b) { return {a * b.v, a * b.d}; }
 template <class T> Dual<T> operator/(const Dual<T>& a, double b) { return {a.v / b, a.d / b}; }
+template <class T> Dual<T> operator/(double a, const Dual<T>& b) { return Dual<T>(a) / b; }
 template <class T> Dual<T>& operator+=(Dual<T>& a, const Dual<T>& b) { return a = a + b; }
 template <class T> Dual<T>& operator-=(Dual<T>& a, const Dual<T>& b) { return a = a - b; }
 template <class T> Dual<T>& operator*=(Dual<T>& a, const Dual<T>& b) { return a = a * b; }
 template <class T> Dual<T>& operator/=(Dual<T>& a, const Dual<T>& b) { return a = a / b; }
+template <class T> Dual<T>& operator+=(Dual<T>& a, double b) { return a = a + b; }
+template <class T> Dual<T>& operator-=(Dual<T>& a, double b) { return a = a - b; }
+template <class T> Dual<T>& operator*=(Dual<T>& a, double b) { return a = a * b; }
+template <class T> Dual<T>& operator/=(Dual<T>& a, double b) { return a = a / b; }
+// Comparisons see the values only (as a branch of the computation does).
 template <class T> bool operator<(const Dual<T>& a, const Dual<T>& b) { return a.v < b.v; }
 template <class T> bool operator>(const Dual<T>& a, const Dual<T>& b) { return a.v > b.v; }
+template <class T> bool operator==(const Dual<T>& a, const Dual<T>& b) { return a.v == b.v; }
+template <class T> bool operator!=(const Dual<T>& a, const Dual<T>& b) { return a.v != b.v; }
 
 template <class T> Dual<T> sin(const Dual<T>& a) { using std::sin; using std::cos; return {sin(a.v), a.d * cos(a.v)}; }
 template <class T> Dual<T> cos(const Dual<T>& a) { using std::sin; using std::cos; return {cos(a.v), -(a.d * sin(a.v))}; }
@@ -48,14 +58,21 @@ template <class T> double scalarValue(const Dual<T>& a) {
   return scalarValue(a.v);
 }
 
-}  // namespace orbiflex::check
+}  // namespace orbiflex
 
 namespace Eigen {
 template <class T>
-struct NumTraits<orbiflex::check::Dual<T>> : NumTraits<double> {
-  using Real = orbiflex::check::Dual<T>;
-  using NonInteger = orbiflex::check::Dual<T>;
-  using Nested = orbiflex::check::Dual<T>;
+struct NumTraits<orbiflex::Dual<T>> : NumTraits<double> {
+  using Real = orbiflex::Dual<T>;
+  using NonInteger = orbiflex::Dual<T>;
+  using Nested = orbiflex::Dual<T>;
   enum { IsComplex = 0, IsInteger = 0, IsSigned = 1, RequireInitialization = 1, ReadCost = 2, AddCost = 4, MulCost = 8 };
+};
+// Dual and double matrices combine (a constant shape integral times a dual state).
+template <class T, class Op> struct ScalarBinaryOpTraits<orbiflex::Dual<T>, double, Op> {
+  using ReturnType = orbiflex::Dual<T>;
+};
+template <class T, class Op> struct ScalarBinaryOpTraits<double, orbiflex::Dual<T>, Op> {
+  using ReturnType = orbiflex::Dual<T>;
 };
 }  // namespace Eigen
