@@ -32,15 +32,11 @@ template <class T> Dual<T> operator-(double a, const Dual<T>& b) { return {a - b
 template <class T> Dual<T> operator*(const Dual<T>& a, double b) { return {a.v * b, a.d * b}; }
 template <class T> Dual<T> operator*(double a, const Dual<T>& b) { return {a * b.v, a * b.d}; }
 template <class T> Dual<T> operator/(const Dual<T>& a, double b) { return {a.v / b, a.d / b}; }
-template <class T> Dual<T> operator/(double a, const Dual<T>& b) { return Dual<T>(a) / b; }
 template <class T> Dual<T>& operator+=(Dual<T>& a, const Dual<T>& b) { return a = a + b; }
 template <class T> Dual<T>& operator-=(Dual<T>& a, const Dual<T>& b) { return a = a - b; }
 template <class T> Dual<T>& operator*=(Dual<T>& a, const Dual<T>& b) { return a = a * b; }
 template <class T> Dual<T>& operator/=(Dual<T>& a, const Dual<T>& b) { return a = a / b; }
 template <class T> Dual<T>& operator+=(Dual<T>& a, double b) { return a = a + b; }
-template <class T> Dual<T>& operator-=(Dual<T>& a, double b) { return a = a - b; }
-template <class T> Dual<T>& operator*=(Dual<T>& a, double b) { return a = a * b; }
-template <class T> Dual<T>& operator/=(Dual<T>& a, double b) { return a = a / b; }
 // Comparisons see the values only (as a branch of the computation does).
 template <class T> bool operator<(const Dual<T>& a, const Dual<T>& b) { return a.v < b.v; }
 template <class T> bool operator>(const Dual<T>& a, const Dual<T>& b) { return a.v > b.v; }

@@ -70,7 +70,7 @@ template <class S> struct DataT {
   Vector3 cmAccel0;           // Σ ∫ a0 dm
   Vector forceExt;            // (n+P) generalized forces, all but the acceleration terms
   Vector qdExt, qddExt;       // (q_d, theta_d, slew rates) and accelerations
-  Vector prescribedAcc;       // (theta_dd, slew accelerations)
+  Vector prescribedAcc;       // (theta_dd, slew accelerations); time only, in S to multiply massExt
   Vector rhs, qdd, scratchQ, scratchExt;
   PositiveSolver<S> solver;   // of massQ
   MatrixX<S> massQ;           // n x n

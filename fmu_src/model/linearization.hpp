@@ -2,9 +2,10 @@
 // differentiation: the directional derivative of the state derivatives
 // x_dot = (q_dot, q_dd) and of the outputs along a direction (dx, du) of the
 // states and inputs at (t, x, u). The equations of motion (Eq. 2.43) run once
-// on dual numbers (dynamics.hpp); the tangent of the mass-matrix solve reuses
-// the factorization of M (positive_solver.hpp). Sized once per Model; a
-// direction allocates nothing.
+// on dual numbers (dynamics.hpp); the tangent of the mass-matrix solve,
+// M d(q_dd) = dQ - db - dM q_dd, is a back-substitution with the double
+// factorization of M (positive_solver.hpp). Sized once per Model; a direction
+// allocates nothing.
 #pragma once
 #include <Eigen/Dense>
 
