@@ -59,12 +59,12 @@ def selected_outputs(plant):
     return names, quantity
 
 
-def values(plant, x, inputs, outputs):
-    """State derivatives then the outputs at (TIME, x, inputs)."""
-    return np.concatenate([plant.derivatives(x, t=TIME, inputs=inputs), plant.get(outputs)])
+def values(plant, x, inputs, outputs, t):
+    """State derivatives then the outputs at (t, x, inputs)."""
+    return np.concatenate([plant.derivatives(x, t=t, inputs=inputs), plant.get(outputs)])
 
 
-def jacobians(config):
+def jacobians(config, t=TIME):
     """AD and finite-difference changes over the steps, rows (derivatives, outputs),
     columns (states, inputs); the row magnitudes; and the plant's names."""
     rng = np.random.default_rng(19920101)
@@ -79,7 +79,7 @@ def jacobians(config):
         knowns = states + inputs
         size = np.concatenate([np.maximum(nominal, np.abs(x)), np.ones(len(inputs))])
         unknown_refs = [plant.vr(n) for n in derivatives + outputs]
-        f0 = values(plant, x, u, outputs)
+        f0 = values(plant, x, u, outputs, t)
         ad = np.empty((len(unknown_refs), len(knowns)))
         fd = np.empty_like(ad)
         for j, name in enumerate(knowns):
@@ -93,19 +93,17 @@ def jacobians(config):
                 else:
                     up[name] += step
                     um[name] -= step
-                return (values(plant, xp, up, outputs) - values(plant, xm, um, outputs)) / (2 * step)
+                return (values(plant, xp, up, outputs, t) - values(plant, xm, um, outputs, t)) / (2 * step)
 
             fd[:, j] = h * (4 * central(h / 2) - central(h)) / 3
-            plant.derivatives(x, t=TIME, inputs=u)  # the point of the derivative
+            plant.derivatives(x, t=t, inputs=u)  # the point of the derivative
             ad[:, j] = h * np.array(plant._fmu.getDirectionalDerivative(unknown_refs, [plant.vr(name)], [1.0]))
         rows = [f"d{i}" for i in range(len(derivatives))] + quantity  # derivatives each alone
         magnitude = np.array([max(abs(f0[k]) for k in range(len(rows)) if rows[k] == r) for r in rows])
         return ad, fd, f0, magnitude, derivatives + outputs, knowns, x
 
 
-@pytest.mark.parametrize("config", ALL_CONFIGS, ids=lambda p: p.stem)
-def test_directional_derivatives_match_central_differences(config):
-    ad, fd, _, magnitude, unknowns, knowns, _ = jacobians(config)
+def assert_agree(ad, fd, magnitude, unknowns, knowns):
     change = np.abs(ad).max(axis=1)
     # Below 1e-7 of the quantity's magnitude a change is rounding (see orbiflex-check jacobian).
     scale = np.maximum.reduce([change, 1e-7 * magnitude, np.full_like(change, 1e-15)])
@@ -114,6 +112,21 @@ def test_directional_derivatives_match_central_differences(config):
     assert error.max() < TOLERANCE, (unknowns[i], knowns[j], ad[i, j], fd[i, j])
     zero = change == 0  # AD: no dependence at all; the differences must agree
     assert np.all(np.abs(fd[zero]) <= 1e-12 * np.maximum(magnitude[zero], 1.0)[:, None])
+
+
+@pytest.mark.parametrize("config", ALL_CONFIGS, ids=lambda p: p.stem)
+def test_directional_derivatives_match_central_differences(config):
+    ad, fd, _, magnitude, unknowns, knowns, _ = jacobians(config)
+    assert_agree(ad, fd, magnitude, unknowns, knowns)
+
+
+def test_at_a_time_event_the_derivatives_belong_to_the_left_limit():
+    """sfu's constant-rate deployment stops at 600 s (a time event not yet
+    processed): the values and their derivatives are those before the rates jump."""
+    ad, fd, _, magnitude, unknowns, knowns, _ = jacobians(CONFIGS / "sfu.yaml", t=600.0)
+    assert_agree(ad, fd, magnitude, unknowns, knowns)
+    after, *_ = jacobians(CONFIGS / "sfu.yaml", t=600.0 + 1e-3)
+    assert np.abs(after - ad).max() > 1e-6 * np.abs(ad).max()  # the right limit differs
 
 
 @pytest.mark.parametrize("config", ALL_CONFIGS, ids=lambda p: p.stem)
