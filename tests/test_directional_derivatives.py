@@ -120,6 +120,27 @@ def test_directional_derivatives_match_central_differences(config):
     assert_agree(ad, fd, magnitude, unknowns, knowns)
 
 
+@pytest.mark.parametrize("config", ALL_CONFIGS, ids=lambda p: p.stem)
+def test_nothing_depends_on_what_the_model_structure_leaves_out(config):
+    """ModelStructure's dependencies (what a sparse Jacobian is built from) cover
+    every nonzero directional derivative."""
+    rng = np.random.default_rng(7)
+    with PlantFunction(fmu_for(config)) as plant:
+        md = plant.description
+        inputs = [n for n, v in plant.variables.items() if v.causality == "input"]
+        nominal = np.array([float(plant.variables[n].nominal or 1.0) for n in plant.state_names])
+        plant.derivatives(plant.x0 + 3.0 * nominal * rng.uniform(-1, 1, plant.nx), t=TIME,
+                          inputs=dict(zip(inputs, rng.uniform(-1, 1, len(inputs)))))
+        unknowns = list(md.derivatives) + list(md.outputs)
+        refs = [u.variable.valueReference for u in unknowns]
+        undeclared = []
+        for known in plant.state_names + inputs:
+            column = plant._fmu.getDirectionalDerivative(refs, [plant.vr(known)], [1.0])
+            undeclared += [(u.variable.name, known) for u, d in zip(unknowns, column)
+                           if d != 0 and known not in {v.name for v in u.dependencies}]
+    assert undeclared == []
+
+
 def test_at_a_time_event_the_derivatives_belong_to_the_left_limit():
     """sfu's constant-rate deployment stops at 600 s (a time event not yet
     processed): the values and their derivatives are those before the rates jump."""

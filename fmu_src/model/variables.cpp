@@ -287,6 +287,9 @@ void VariableTable::addDependencies(const Model& model) {
     return a;
   };
   const int rate0 = firstState_ + n_;
+  // Thermal shapes follow the sun (Eq. 2.17): the deformation then depends on the attitude too.
+  bool thermal = false;
+  for (int k = 0; k < model.bodyCount(); ++k) thermal = thermal || model.body(k).thermalCount() > 0;
   for (Variable& v : vars_) {
     std::vector<int> extraParams = allParams;
     if (v.binding == Binding::Derivative) {
@@ -333,7 +336,7 @@ void VariableTable::addDependencies(const Model& model) {
           break;
         }
         case OutputKind::CentreOfMassShift:
-        case OutputKind::SystemInertia: v.dependencies = modal; break;
+        case OutputKind::SystemInertia: v.dependencies = thermal ? positions : modal; break;
         default: v.dependencies = allStates; break;
       }
     } else {
