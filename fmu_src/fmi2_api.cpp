@@ -37,9 +37,13 @@ struct Instance {
   Mode mode = Mode::Instantiated;
   std::unique_ptr<Component> component;
 
+  // The message is the format string itself ('%' doubled, no arguments), so that a logger that
+  // does not expand printf formats (a plain ctypes callback) still receives the whole text.
   void log(fmi2Status status, const char* category, const std::string& message) const {
-    if (callbacks.logger && (loggingOn || status >= fmi2Warning))
-      callbacks.logger(callbacks.componentEnvironment, name.c_str(), status, category, "%s", message.c_str());
+    if (!callbacks.logger || !(loggingOn || status >= fmi2Warning)) return;
+    std::string format;
+    for (char ch : message) format += ch == '%' ? std::string("%%") : std::string(1, ch);
+    callbacks.logger(callbacks.componentEnvironment, name.c_str(), status, category, format.c_str());
   }
 };
 
@@ -320,13 +324,13 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
     for (size_t i = 0; i < nUnknown; ++i) {
       const Variable& v = variableAt(inst, vUnknown[i]);
       if (v.binding != Binding::Derivative && v.binding != Binding::Output)
-        throw FmiError(v.name + " is not a derivative or an output (an unknown must be one)");
+        throw FmiError("unknown " + v.name + " (" + v.causality + ") is neither a state derivative nor an output");
       unknowns.push_back(&v);
     }
     for (size_t j = 0; j < nKnown; ++j) {
       const Variable& v = variableAt(inst, vKnown[j]);
       if (v.binding != Binding::State && v.binding != Binding::Input)
-        throw FmiError(v.name + " is not a state or an input (a known must be one)");
+        throw FmiError("known " + v.name + " (" + v.causality + ") is neither a state nor an input");
       if (!std::isfinite(dvKnown[j])) throw FmiError("the seed of " + v.name + " is not finite");
       knowns.push_back(&v);
     }

@@ -31,7 +31,7 @@ ComponentInfo Plant::info() const {
     for (int r = 0; r < model_->body(k).modeCount(); ++r) fastest = std::max(fastest, model_->body(k).modalFrequency(r));
   info.outputInterval = info.stopTime / 1000.0;
   if (fastest > 0) info.outputInterval = std::min(info.outputInterval, 2.0 * M_PI / fastest);
-  info.providesDirectionalDerivative = false;
+  info.providesDirectionalDerivative = true;
   return info;
 }
 
@@ -68,6 +68,7 @@ void Plant::refreshModel() {
   if (!modelStale_) return;
   model_ = std::make_unique<Model>(spacecraft_);
   data_ = std::make_unique<Data>(*model_);
+  tangent_.reset();
   modelStale_ = false;
   evaluated_ = false;
 }
@@ -170,9 +171,25 @@ EventUpdate Plant::newDiscreteStates() {
   return update;
 }
 
-void Plant::directionalDerivative(const std::vector<const Variable*>&, const std::vector<const Variable*>&,
-                                  const double[], double[]) {
-  throw std::logic_error("directional derivatives are not provided (providesDirectionalDerivative=false)");
+// Exact, by automatic differentiation (model/linearization.hpp).
+void Plant::directionalDerivative(const std::vector<const Variable*>& unknowns,
+                                  const std::vector<const Variable*>& knowns, const double seed[], double result[]) {
+  evaluateModel();  // reports a failure of the equations of motion at this point
+  if (!tangent_) tangent_ = std::make_unique<TangentModel>(*model_);
+  stateSeed_.setZero(x_.size());
+  Inputs inputSeed;
+  for (std::size_t j = 0; j < knowns.size(); ++j) {
+    const Variable& v = *knowns[j];
+    if (v.binding == Binding::State) stateSeed_(v.index) += seed[j];
+    else if (v.index < 3) inputSeed.generalizedTorque(v.index) += seed[j];
+    else inputSeed.bodyTorque(v.index - 3) += seed[j];
+  }
+  if (!tangent_->directional(*model_, modelTime(), x_, inputs_, stateSeed_, inputSeed))
+    throw std::runtime_error("the directional derivative of the equations of motion is not finite");
+  for (std::size_t i = 0; i < unknowns.size(); ++i) {
+    const Variable& v = *unknowns[i];
+    result[i] = v.binding == Binding::Derivative ? tangent_->stateDerivative()(v.index) : tangent_->output(*model_, v);
+  }
 }
 
 // Layout: [initialized, time, startTime, pendingEvent, processedEvent, x..., inputs(6), parameters...].

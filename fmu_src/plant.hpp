@@ -6,6 +6,7 @@
 
 #include "component.hpp"
 #include "model/dynamics.hpp"
+#include "model/linearization.hpp"
 #include "model/model.hpp"
 #include "model/spacecraft.hpp"
 #include "model/variables.hpp"
@@ -50,7 +51,8 @@ class Plant : public Component {
   std::unique_ptr<Model> model_;
   std::unique_ptr<Data> data_;
   std::unique_ptr<VariableTable> variables_;
-  Eigen::VectorXd x_;             // (q, q_dot)
+  std::unique_ptr<TangentModel> tangent_;  // of the current Model, made by the first directional derivative
+  Eigen::VectorXd x_, stateSeed_; // (q, q_dot), and a direction in it
   Inputs inputs_;
   double time_ = 0, startTime_ = 0;
   double pendingEvent_ = 0;       // next time event (deployment start or stop), since start

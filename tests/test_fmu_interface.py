@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ctypes
 import json
+import re
 import shutil
 import zipfile
 
@@ -13,6 +14,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Model
 from fmpy.validation import validate_fmu
 
+from orbiflex.errors import SimulationError
 from orbiflex.fmu import PlantFunction
 from physics import DATA, fmu_for, libration_frequencies, linearize
 
@@ -85,7 +87,7 @@ def test_two_instances_do_not_share_state(tree_fmu):
         assert not np.allclose(da1, db)
 
 
-def test_bad_values_and_references_return_errors(tree_fmu, capfd):
+def test_bad_values_and_references_return_errors(tree_fmu):
     with PlantFunction(tree_fmu) as plant:
         fmu = plant._fmu
         with pytest.raises(Exception):
@@ -97,17 +99,16 @@ def test_bad_values_and_references_return_errors(tree_fmu, capfd):
         with pytest.raises(Exception):
             fmu.setReal([plant.vr("energy.kinetic")], [1.0])
         # still alive and consistent after the refused calls
+        out = "\n".join(plant._messages)   # what the FMU logged for the refused calls
         assert np.all(np.isfinite(plant.derivatives(plant.x0)))
-    out = capfd.readouterr().out
     assert "Q_pitch must be finite" in out
     assert "value reference 100000 does not exist" in out
     assert "energy.kinetic (output) cannot be set" in out
 
 
-def test_a_non_physical_parameter_fails_initialization_cleanly(tree_fmu, capfd):
-    with pytest.raises(Exception):
+def test_a_non_physical_parameter_fails_initialization_cleanly(tree_fmu):
+    with pytest.raises(SimulationError, match=re.escape("tipmass.mass must be > 0 (got -270)")):
         PlantFunction(tree_fmu, parameters={"tipmass.mass": -270.0})
-    assert "tipmass.mass must be > 0 (got -270)" in capfd.readouterr().out
 
 
 def test_instantiation_with_a_bad_spacecraft_fails_cleanly(tree_fmu, tmp_path, capfd):

@@ -15,7 +15,6 @@ import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import (FMU2Model, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, free)
-from fmpy.logging import addLoggerProxy
 
 from .errors import SimulationError
 
@@ -40,10 +39,10 @@ class PlantFunction:
         self.nx = len(self.state_names)
         self._fmu = FMU2Model(guid=self.description.guid, unzipDirectory=self._dir,
                               modelIdentifier=self.description.modelExchange.modelIdentifier,
-                              instanceName="orbiflex-plant")
+                              instanceName="orbiflex")
         self._messages = []
         self._callbacks = self._logging_callbacks()
-        self._fmu.instantiate(callbacks=self._callbacks)
+        self._call(self._fmu.instantiate, False, self._callbacks)
         self._fmu.setupExperiment(startTime=0.0)
         self._fmu.enterInitializationMode()
         if parameters:
@@ -58,16 +57,19 @@ class PlantFunction:
         self.x0 = np.array(self._x[:])
 
     def _logging_callbacks(self):
-        """FMI callbacks that keep the FMU's error messages for the exceptions raised here."""
+        """FMI callbacks keeping this instance's error messages for the exceptions raised here.
+
+        orbiflex FMUs pass the whole message as the format string (fmi2_api.cpp), so a plain
+        ctypes logger suffices (fmpy's logger proxy keeps a single logger per process).
+        """
         def log(component, instance, status, category, message):
             if status >= 2:  # discard, error, fatal
-                self._messages.append(message.decode("utf-8", "replace"))
+                self._messages.append(message.decode("utf-8", "replace").replace("%%", "%"))
 
         callbacks = fmi2CallbackFunctions()
         callbacks.logger = fmi2CallbackLoggerTYPE(log)
         callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        addLoggerProxy(ctypes.byref(callbacks))
         return callbacks
 
     def _call(self, function, *args):

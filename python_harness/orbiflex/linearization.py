@@ -74,15 +74,18 @@ def linearize(fmu_path, at=None, *, inputs=ATTITUDE_INPUTS, outputs=None, t=0.0,
             plant.vr(name)   # an unknown name is a SimulationError with suggestions
             if plant.variables[name].causality != "input":
                 raise SimulationError(f"{name} is not an input of {plant.path.name}")
-        outputs = list(plant.state_names if outputs is None else outputs)
+        states_out = outputs is None   # y = x: C = I, D = 0
+        outputs = list(plant.state_names if states_out else outputs)
         for name in outputs:
             plant.vr(name)
+            if not states_out and plant.variables[name].causality != "output":
+                raise SimulationError(f"{name} is not an output of {plant.path.name}")
         u0 = dict.fromkeys(inputs, 0.0)
         plant.set(u0)
         plant.set_state(x0, t=t)
         derivative_refs = [d.variable.valueReference for d in plant.description.derivatives]
         state_refs = [plant.vr(n) for n in plant.state_names]
-        output_refs = [plant.vr(n) for n in outputs]
+        output_refs = [] if states_out else [plant.vr(n) for n in outputs]
         unknowns = derivative_refs + output_refs
         columns = []
         for known in state_refs + [plant.vr(n) for n in inputs]:
@@ -90,7 +93,10 @@ def linearize(fmu_path, at=None, *, inputs=ATTITUDE_INPUTS, outputs=None, t=0.0,
         J = np.array(columns).T if columns else np.zeros((len(unknowns), 0))
         nx = plant.nx
         A, B = J[:nx, :nx], J[:nx, nx:]
-        C, D = J[nx:, :nx], J[nx:, nx:]
+        if states_out:
+            C, D = np.eye(nx), np.zeros((nx, len(inputs)))
+        else:
+            C, D = J[nx:, :nx], J[nx:, nx:]
         y0 = dict(zip(outputs, plant.get(outputs)))
         system = control.ss(A, B, C, D, states=[signal_label(n) for n in plant.state_names],
                             inputs=[signal_label(n) for n in inputs], outputs=[signal_label(n) for n in outputs],
