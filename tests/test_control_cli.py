@@ -75,3 +75,18 @@ def test_build_writes_a_controller_fmu(tmp_path, capsys):
     out = tmp_path / "insat2_pd.fmu"
     assert main(["build", str(INSAT), "--controller", "pd", "-o", str(out)]) == 0
     assert out.exists() and str(out) in capsys.readouterr().out
+
+
+def test_lqr_from_the_command_line_holds_the_unstable_fel(capsys):
+    """§4.2: the FEL's libration is unstable; LQR on the exact linearization about its equilibrium
+    brings it back from 0.5 deg off in every axis to within a tenth of that in 0.1 orbit (the default
+    Bryson weights give a slow roll-yaw loop: about 0.02 deg left at 0.1 orbit)."""
+    assert main(["control", str(CONFIGS / "fel.yaml"), "--controller", "lqr", "--orbits", "0.1",
+                 "--set", "pitch=0.5deg", "roll=0.5deg", "yaw=1.2437deg"]) == 0
+    out = capsys.readouterr().out
+    assert "about the equilibrium" in out
+    slowest = float(out.split("slowest closed-loop pole ")[1].split()[0])
+    assert slowest < 0
+    # The final error is the largest |angle|: here the equilibrium's yaw, 0.7437 deg (§4.2).
+    final = float(next(line for line in out.splitlines() if "final error" in line).split()[-1])
+    assert final == pytest.approx(0.7437, abs=0.05)

@@ -17,6 +17,7 @@ the configuration has a pointing block) and reports the metrics of
 from __future__ import annotations
 
 import math
+import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -197,7 +198,7 @@ def plot_control(run, path):
         axis.grid(True, alpha=0.3)
         axis.legend(fontsize=7, loc="best")
     axes[-1].set_xlabel("orbits")
-    fig.suptitle(run.description, fontsize=9)
+    fig.suptitle(textwrap.fill(run.description, 110), fontsize=9)
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -32,7 +32,7 @@ Controllers (:func:`controller_from_spec`):
     Feedback linearization, Eqs. 5.2 and 5.8, with gains in orbit-rate units ``kp_bar``,
     ``kv_bar`` (thesis §5.2; ``kv_bar: critical`` is ``2 sqrt(kp_bar)``, Eq. 5.5).
 ``lqr``
-    LQR on the finite-difference linearization about the design orientation (x = 0, t = 0),
+    LQR on the exact linearization (directional derivatives) about the design orientation (x = 0, t = 0),
     weights by Bryson's rule: ``angle_deg`` and ``rate_deg_s`` (largest acceptable attitude
     error and rate, per axis) and ``torque`` (largest acceptable generalized torque, N m);
     the modal coordinates are not weighted.
@@ -88,9 +88,9 @@ from scipy.integrate import simpson
 from .build import build_fmu
 from .closed_loop import simulate_closed_loop
 from .config import read_config_data
-from .control_designs import ATTITUDE_INPUTS, flt_controller, gains_from_orbit_units, linearize_fd, \
-    lqr_controller
+from .control_designs import ATTITUDE_INPUTS, flt_controller, gains_from_orbit_units, lqr_design
 from .errors import ConfigError, OrbiflexError, SimulationError
+from .linearization import linearize
 from .plots import ATTITUDE_NAMES, TIP_SUFFIXES
 from .simulate import continuous_state_names, load_model_description, output_names, parse_assignments, \
     start_value, variable_units
@@ -510,21 +510,22 @@ def controller_from_spec(settings, *, fmu_path, parameters, orbital_rate):
 
     Returns
     -------
-    callable
-        ``controller(t, x, plant)`` for :func:`orbiflex.closed_loop.simulate_closed_loop`.
+    callable or LinearController
+        For :func:`orbiflex.closed_loop.simulate_closed_loop`: the FLT as ``controller(t, x, plant)``,
+        the LQR as a python-control system on the exact linearization at x = 0, t = 0.
     """
     if settings["type"] == "flt":
         kv_bar = 2.0 * math.sqrt(settings["kp_bar"]) if settings["kv_bar"] == CRITICAL else settings["kv_bar"]
         kp, kv = gains_from_orbit_units(settings["kp_bar"], kv_bar, orbital_rate)
         return flt_controller(kp=kp, kv=kv)
     nx = len(continuous_state_names(load_model_description(fmu_path)))
-    model = linearize_fd(fmu_path, np.zeros(nx), parameters=parameters)
-    states = list(model.state_labels)
+    model = linearize(fmu_path, np.zeros(nx), parameters=parameters)   # exact: directional derivatives
+    states = [label.replace("__", ".") for label in model.state_labels]
     weights = np.zeros(nx)   # Bryson's rule on the attitude; the modal coordinates unweighted
     weights[[states.index(a) for a in ATTITUDE_NAMES]] = math.radians(settings["angle_deg"]) ** -2
     weights[[states.index(a + "_rate") for a in ATTITUDE_NAMES]] = math.radians(settings["rate_deg_s"]) ** -2
     R = np.eye(len(model.input_labels)) * settings["torque"] ** -2
-    return lqr_controller(model, np.diag(weights), R, np.zeros(nx))
+    return lqr_design(model, np.diag(weights), R)
 
 
 def metric_columns(*, tips, pointing, torques=ATTITUDE_INPUTS):
@@ -696,7 +697,11 @@ def run_sweep(spec_path, *, out_dir=None, workers=None, scheduler=None, serial=F
     (directory / "spec.json").write_text(json.dumps(spec.invariant(), indent=2) + "\n", encoding="utf-8")
 
     columns = [axis.name for axis in spec.axes] + plan.columns() + list(_BOOKKEEPING)
-    todo = [point for point in spec.points() if kept.get(_key(point), {}).get("status") != STATUS_OK]
+    def finished(row):
+        """A kept row counts when it succeeded and has every metric of this version of orbiflex."""
+        return row.get("status") == STATUS_OK and all(name in row for name in plan.columns())
+
+    todo = [point for point in spec.points() if not finished(kept.get(_key(point), {}))]
     if serial:
         rows = (evaluate_point(fmu, plan, point) for point in todo)
     else:
