@@ -41,7 +41,7 @@ def write(tmp_path, name, data):
     return path
 
 
-@pytest.mark.parametrize("model", ["material", "thesis"])
+@pytest.mark.parametrize("model", ["material", "thesis", "thesis_appendage", "thesis_flexible"])
 def test_deployment_equations_match_the_lagrangian_of_the_material(model, tmp_path):
     data = yaml.safe_load(yaml.safe_dump(BASE))
     data["deployment_model"] = model  # "thesis" adds Eq. 4.6's (m'/m) dT/dq_dot to both paths

@@ -243,3 +243,42 @@ def test_in_plane_deployment_excites_pitch_only_and_lengthens_the_pedals(tmp_pat
     # Both pedals deflect in the orbital plane, in opposite directions (§4.5 on Fig. 4-31a).
     assert np.max(np.abs(result["sap_1.tip"])) > 0
     assert np.allclose(result["sap_1.tip"], -result["sap_2.tip"], atol=1e-12)
+
+
+def test_oop_main_body_option_rolls_or_keeps_the_main_body_inertia():
+    base = load_config_dict(SFU_CONFIG)
+    case = next(case for case in TABLE_4_6 if case.direction == "OOP")
+    kept = sfu_variant(base, case=case)
+    rolled = sfu_variant(base, case=case, oop_main_body="rolled", deployment_model="thesis_appendage")
+    assert np.allclose(kept["bodies"][0]["inertia"], np.diag([7524.0, 4410.0, 5764.0]))
+    assert np.allclose(rolled["bodies"][0]["inertia"], np.diag([4410.0, 7524.0, 5764.0]))
+    assert rolled["deployment_model"] == "thesis_appendage"
+    assert [b["attach"] for b in kept["bodies"][1:]] == [b["attach"] for b in rolled["bodies"][1:]]
+    with pytest.raises(StudyError, match="oop_main_body must be one of"):
+        sfu_variant(base, case=case, oop_main_body="yawed")
+    assert STUDIES["sfu-deploy-appendage"] is study_sfu.sfu_deploy_appendage
+
+
+def _oop_pitch_deg(tmp_path, case, **variant):
+    from orbiflex.build import build_fmu
+
+    config = write_variant(sfu_variant(load_config_dict(SFU_CONFIG), case=case, **variant), case=case.slug,
+                           path=tmp_path / f"{case.slug}.yaml")
+    fmu = build_fmu(config, tmp_path / f"{case.slug}.fmu")
+    result = simulate(fmu, orbits=0.5, outputs=["pitch", "roll", "yaw"], output_interval=5.0, progress=False)
+    return np.degrees(result["pitch"]), np.degrees(np.maximum(np.abs(result["roll"]), np.abs(result["yaw"])))
+
+
+def test_per_pedal_mass_rate_term_keeps_the_rolled_oop_retrieval_stable_at_a_few_degrees(tmp_path):
+    """Eq. 4.6's (m'/m) term with each pedal's own momenta: the OOP retrieval of both pedals (Fig. 4-33a,
+    'stable with a maximum pitch angle of 6 deg') stays at a few degrees, where the system-momentum
+    form ('thesis') tumbles it."""
+    reason = _deploy_unsupported()
+    if reason:
+        pytest.skip(reason)
+    case = next(case for case in TABLE_4_6 if case.slug == "retrieval_oop_both_5min")
+    pitch, off_plane = _oop_pitch_deg(tmp_path, case, deployment_model="thesis_appendage", oop_main_body="rolled")
+    assert 3.0 < np.max(pitch) < 15.0 and np.min(pitch) > -1e-6  # retrieval: positive pitch (Fig. 4-33a: +6 deg)
+    assert np.max(off_plane) < 1e-3  # roll and yaw stay small (Fig. 4-33a: 1e-3 deg)
+    pitch, _ = _oop_pitch_deg(tmp_path / "system", case, deployment_model="thesis", oop_main_body="rolled")
+    assert np.max(np.abs(pitch)) > 90.0  # the system-momentum form tumbles the same case

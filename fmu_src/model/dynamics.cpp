@@ -64,6 +64,13 @@ double thesisMassRate(const Model& model, const Data& d) {
   return mass > 0 ? rate / mass : 0.0;
 }
 
+// The thesis_appendage scope: m'/m of body k (its deployed mass rho l, so l_dot / l), 0 otherwise.
+double thesisAppendageRate(const Model& model, int k, const BodyState& b) {
+  const Spacecraft& sc = model.spacecraft();
+  if (!sc.thesisMassRate || sc.massRateScope != Spacecraft::MassRateScope::Appendage) return 0.0;
+  return model.body(k).deploying() ? b.lengthRate / b.length : 0.0;
+}
+
 }  // namespace
 
 bool evaluate(const Model& model, Data& d, double t, const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -135,10 +142,15 @@ bool evaluate(const Model& model, Data& d, double t, const Eigen::Ref<const Eige
     b.MJJ.noalias() = b.JLa.transpose() * b.MJ;
     d.cmAccel0 += bodyForce(bm, b, d.l, d.cm, d.orbit.muOverR3);
     b.JF.noalias() = b.JLa.transpose() * b.force;
+    // deployment_model: thesis_appendage: Eq. (4.6)'s (m'/m) dT/dq_dot per deploying body, with the body's
+    // own generalized momenta (J^T M_k J q_dot) and m its deployed mass, so m'/m = l_dot / l.
+    const double ownMassRate = thesisAppendageRate(model, k, b);
     for (int c = 0; c < na; ++c) {
       for (int r = 0; r < na; ++r) d.massExt(cols[r], cols[c]) += b.MJJ(r, c);
       d.momentum.col(cols[c]).noalias() += b.C * b.MJ.col(c).head<3>();
       d.forceExt(cols[c]) += b.JF(c);
+      if (ownMassRate != 0.0 && cols[c] < n)
+        for (int r = 0; r < na; ++r) d.forceExt(cols[c]) -= ownMassRate * b.MJJ(c, r) * d.qdExt(cols[r]);
     }
     d.potentialElastic += b.elasticEnergy;
   }
@@ -156,7 +168,22 @@ bool evaluate(const Model& model, Data& d, double t, const Eigen::Ref<const Eige
   d.rhs.head<3>() += inputs.generalizedTorque + E.transpose() * inputs.bodyTorque;
 
   d.scratchExt.noalias() = d.massExt * d.qdExt;  // generalized momenta dT/dq_dot (and of the prescribed motion)
-  if (model.spacecraft().thesisMassRate) d.rhs.noalias() -= thesisMassRate(model, d) * d.scratchExt.head(n);
+  if (model.spacecraft().thesisMassRate) {
+    switch (model.spacecraft().massRateScope) {
+      case Spacecraft::MassRateScope::System:
+        d.rhs.noalias() -= thesisMassRate(model, d) * d.scratchExt.head(n);
+        break;
+      case Spacecraft::MassRateScope::Flexible:  // each deploying body's own modal rows, m'/m = l_dot / l
+        for (int k : model.deployBodies()) {
+          const int nk = model.body(k).modeCount();
+          d.rhs.segment(model.offset(k), nk) -=
+              (d.body[k].lengthRate / d.body[k].length) * d.scratchExt.segment(model.offset(k), nk);
+        }
+        break;
+      case Spacecraft::MassRateScope::Appendage:  // added body by body above
+        break;
+    }
+  }
 
   d.massQ = d.massExt.topLeftCorner(n, n);
   d.ldlt.compute(d.massQ);

@@ -257,7 +257,11 @@ Spacecraft readSpacecraft(const std::string& jsonPath) {
     for (const json& jb : bodies) sc.bodies.push_back(readBody(jb, bodies));
     sc.thermal = j.value("thermal", false);
     sc.stressFree = j.value("thermal_strain", std::string("thesis")) == "stress_free";
-    sc.thesisMassRate = j.value("deployment_model", std::string("material")) == "thesis";
+    const std::string deploymentModel = j.value("deployment_model", std::string("material"));
+    sc.thesisMassRate = deploymentModel.rfind("thesis", 0) == 0;
+    sc.massRateScope = deploymentModel == "thesis_appendage"  ? Spacecraft::MassRateScope::Appendage
+                       : deploymentModel == "thesis_flexible" ? Spacecraft::MassRateScope::Flexible
+                                                               : Spacecraft::MassRateScope::System;
     if (j.contains("pointing") && j.at("pointing").is_object()) {
       const json& p = j.at("pointing");
       auto index = [&](const std::string& key) {

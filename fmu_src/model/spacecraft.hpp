@@ -57,6 +57,11 @@ struct Spacecraft {
   bool thermal = false;     // global switch, the thesis's '0'/'1' index (§3.5)
   bool stressFree = false;  // true: thermal shape outside the strain energy (DESIGN §4)
   bool thesisMassRate = false;  // deployment: add the thesis's (m'/m) dT/dq_dot term of Eq. (4.6)
+  // Which m and which dT/dq_dot the term takes (deployment_model: thesis | thesis_appendage | thesis_flexible):
+  //   System:    m = the deploying appendages' deployed mass, times the system's dT/dq_dot (all coordinates);
+  //   Appendage: per deploying body, m = its deployed mass, times its own contribution to dT/dq_dot;
+  //   Flexible:  per deploying body, m = its deployed mass, times dT/dq_dot of its own modal coordinates only.
+  enum class MassRateScope { System, Appendage, Flexible } massRateScope = MassRateScope::System;
   struct Pointing {         // manipulator pointing error, Eq. (4.5)
     int tip = -1, base = -1;
     Eigen::Vector3d target = Eigen::Vector3d::Zero();  // m, F_s, relative to the origin

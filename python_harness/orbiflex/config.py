@@ -92,7 +92,7 @@ _TOP_LEVEL_KEYS = ("name", "description", "orbit", "initial", "thermal", "therma
                    "deployment_model", "bodies")
 # How a deploying appendage's changing mass enters (§4.5): "material" (the stowed material slides
 # out, momentum conserved) or "thesis" (adds Eq. 4.6's (m'/m) dT/dq_dot term).
-_DEPLOYMENT_MODELS = ("material", "thesis")
+_DEPLOYMENT_MODELS = ("material", "thesis", "thesis_appendage", "thesis_flexible")
 _THERMAL_STRAIN_MODELS = ("thesis", "stress_free")  # Eq. 2.40 as written | strain measured from the thermal shape
 _POINTING_KEYS = ("tip", "base", "target", "origin")
 _POINTING_ORIGINS = ("base", "centre_of_mass")

@@ -48,6 +48,7 @@ from .studies import (STUDIES, Comparison, Curve, Panel, StudyError, StudyReport
 
 __all__ = [
     "LENGTH_OUTPUT",
+    "OOP_MAIN_BODY",
     "OOP_ROTATION_DEG",
     "PEDALS",
     "RUN_ORBITS",
@@ -361,14 +362,25 @@ def _pedal_lengths(base):
     return stowed, deployed
 
 
-def sfu_variant(base, *, case, deployment_model="thesis"):
+#: How an OOP case treats the main body (:func:`sfu_variant`): ``"kept"``, the pedals go to the orbit
+#: normal and the main body keeps its inertia axes (orbit normal 7,524 kg m^2); ``"rolled"``, the whole
+#: unit is rolled, main body included ("the SFU then undergoes a 90 deg roll so that the longitudinal axes
+#: of the SAPs are aligned with the orbit normal", §4.5 strategy ii; "the SFU undergoes a 90 deg roll
+#: before the deployment", on Fig. 4-31b): main-body inertia diag(4410, 7524, 5764) kg m^2.
+OOP_MAIN_BODY = ("kept", "rolled")
+
+
+def sfu_variant(base, *, case, deployment_model="thesis", oop_main_body="kept"):
     """The configuration data of a Table 4-6 case, from ``configs/sfu.yaml``'s data ``base``.
 
     The moving pedals deploy (stowed -> deployed length) or retrieve (deployed -> stowed) at a
     constant rate from t = 0 over ``case.duration``; in the one-pedal cases B_1 (``sap_1``) keeps
     its stowed length throughout (a deploy block from and to the stowed length).  OOP cases are
-    :func:`rotated_unit` by :data:`OOP_ROTATION_DEG`.
+    :func:`rotated_unit` by :data:`OOP_ROTATION_DEG`, the main body's inertia rotated too
+    (``oop_main_body="rolled"``) or not (``"kept"``, :data:`OOP_MAIN_BODY`).
     """
+    if oop_main_body not in OOP_MAIN_BODY:
+        raise StudyError(f"oop_main_body must be one of {', '.join(OOP_MAIN_BODY)} (got {oop_main_body!r})")
     stowed, deployed = _pedal_lengths(base)
     begin, end = (stowed, deployed) if case.maneuver == "deployment" else (deployed, stowed)
     data = base
@@ -384,7 +396,8 @@ def sfu_variant(base, *, case, deployment_model="thesis"):
         # vertical, which makes its pitch gravity-gradient unstable, while the thesis's OOP runs
         # (Figs. 4-31b, 4-33) show bounded pitch of a few degrees.
         data = rotated_unit(data, angle_deg=OOP_ROTATION_DEG)
-        data["bodies"][0]["inertia"] = copy.deepcopy(base["bodies"][0]["inertia"])
+        if oop_main_body == "kept":
+            data["bodies"][0]["inertia"] = copy.deepcopy(base["bodies"][0]["inertia"])
     data["deployment_model"] = deployment_model
     return data
 
@@ -698,7 +711,7 @@ def _check_orbits(orbits):
         raise StudyError(f"orbits must be a finite number > 0 (got {orbits!r})")
 
 
-def sfu_deploy(*, out_root="out", orbits=None, deployment_model="thesis"):
+def sfu_deploy(*, out_root="out", orbits=None, deployment_model="thesis", oop_main_body="kept", name=None):
     """Table 4-6: the SFU's stability in 16 deployment and retrieval cases, and §4.5's quoted numbers.
 
     Parameters
@@ -708,6 +721,13 @@ def sfu_deploy(*, out_root="out", orbits=None, deployment_model="thesis"):
     orbits : float, optional
         Run length of every case instead of :data:`RUN_ORBITS` (the classification and the thesis's
         numbers then no longer compare like with like).
+    deployment_model : str, optional
+        The configurations' ``deployment_model`` (``thesis``: Eq. 4.6's (m'/m) term with the system's
+        dT/dq_dot; ``thesis_appendage``: each pedal's own; ``thesis_flexible``; ``material``).
+    oop_main_body : str, optional
+        :data:`OOP_MAIN_BODY`: whether the OOP cases roll the main body's inertia with the pedals.
+    name : str, optional
+        The output directory's name (default: ``sfu-deploy`` or ``sfu-deploy-<deployment_model>``).
 
     Returns
     -------
@@ -723,7 +743,8 @@ def sfu_deploy(*, out_root="out", orbits=None, deployment_model="thesis"):
     """
     _check_orbits(orbits)
     run_orbits = RUN_ORBITS if orbits is None else orbits
-    name = STUDY_NAME if deployment_model == "thesis" else f"{STUDY_NAME}-{deployment_model}"
+    if name is None:
+        name = STUDY_NAME if deployment_model == "thesis" else f"{STUDY_NAME}-{deployment_model}"
     directory = Path(out_root) / name
     workspace = StudyWorkspace(name=name, directory=directory)
     base = load_config_dict(SFU_CONFIG)
@@ -732,8 +753,9 @@ def sfu_deploy(*, out_root="out", orbits=None, deployment_model="thesis"):
                *(f"{pedal}.{LENGTH_OUTPUT}" for pedal in PEDALS)]
     runs = {}
     for case in TABLE_4_6:
-        run = _run_case(workspace, sfu_variant(base, case=case, deployment_model=deployment_model), case=case,
-                        orbits=run_orbits, outputs=outputs, period=period)
+        run = _run_case(workspace, sfu_variant(base, case=case, deployment_model=deployment_model,
+                                               oop_main_body=oop_main_body),
+                        case=case, orbits=run_orbits, outputs=outputs, period=period)
         runs[case.slug] = run
         _case_figure(workspace, run=run)
     stability = [StabilityRow(run) for run in runs.values()]
@@ -745,11 +767,13 @@ def sfu_deploy(*, out_root="out", orbits=None, deployment_model="thesis"):
         f"|roll| or |yaw| exceeds {TUMBLING_ANGLE_DEG:g} deg within the run (tumbling), or when the integrator fails "
         "(a diverging motion; the run is then repeated to just before the failure and the note says so).",
         "IP: configs/sfu.yaml, the pedals along the local vertical (B_1 up, B_2 toward the Earth), deflecting in "
-        f"the orbital plane. OOP: the whole unit rotated by {OOP_ROTATION_DEG:g} deg about Z_c (main-body inertia "
-        "diag(4410, 7524, 5764) kg m^2, pedals along +-X_c, the orbit normal), from zero attitude: a design "
-        "configuration, not an initial roll. Note that the rolled main body has its largest inertia on the local "
-        "vertical: its pitch equilibrium is gravity-gradient unstable (e-folding in about 0.15 orbit), so only "
-        "what excites pitch grows.",
+        f"the orbital plane. OOP: the pedals rotated by {OOP_ROTATION_DEG:g} deg about Z_c (along +-X_c, the orbit "
+        "normal), from zero attitude: a design configuration, not an initial roll; "
+        + ("the main body rolled with them (inertia diag(4410, 7524, 5764) kg m^2: its largest moment on the local "
+           "vertical, so its pitch equilibrium is gravity-gradient unstable and only what excites pitch grows)."
+           if oop_main_body == "rolled" else
+           "the main body keeps its inertia axes (diag(7524, 4410, 5764) kg m^2, pitch gravity-gradient stable).")
+        + f" Deployment model: {deployment_model}.",
         f"One pedal: only B_2 ({SINGLE_PEDAL}) deploys or retrieves; B_1 stays at {stowed:g} m throughout (in "
         "the retrievals too: 'when only one of the SAPs is deployed, its retrieval ...', §4.5).",
         "Stowed pedal material (mass x (1 - current length / length)) sits at the pedal's root; the main body is "
@@ -765,7 +789,7 @@ def sfu_deploy(*, out_root="out", orbits=None, deployment_model="thesis"):
     if orbits is not None and orbits != RUN_ORBITS:
         notes.append(f"Runs of {orbits:g} orbit instead of {RUN_ORBITS:g}: the classification and the quoted numbers "
                      "do not compare like with like.")
-    report = SfuReport(name=STUDY_NAME, directory=directory, comparisons=_comparisons(runs), notes=notes,
+    report = SfuReport(name=name, directory=directory, comparisons=_comparisons(runs), notes=notes,
                        figures=workspace.figures, stability=stability)
     report.write_tables()
     print(report.markdown())
@@ -785,3 +809,20 @@ def sfu_deploy_material(*, out_root="out", orbits=None):
 sfu_deploy_material.description = ("SFU deployment/retrieval with the momentum-conserving material model, "
                                    "without the thesis's (m'/m) term (thesis §4.5, Table 4-6)")
 STUDIES[f"{STUDY_NAME}-material"] = sfu_deploy_material
+
+
+def sfu_deploy_appendage(*, out_root="out", orbits=None):
+    """Table 4-6 with Eq. 4.6's (m'/m) term per pedal (``thesis_appendage``) and the OOP unit rolled whole.
+
+    Each pedal's own generalized momenta times its l_dot / l (m: the pedal's deployed mass, Table 4-5's
+    m_i = 17.6 -> 57 kg), instead of the whole system's momenta times the pedals' summed rate; the OOP
+    main body rolled with the pedals (:data:`OOP_MAIN_BODY` ``"rolled"``, "the SFU undergoes a 90 deg
+    roll", §4.5).  The OOP pitch it gives is the thesis's few degrees (Figs. 4-31b, 4-32b, 4-33).
+    """
+    return sfu_deploy(out_root=out_root, orbits=orbits, deployment_model="thesis_appendage", oop_main_body="rolled",
+                      name=f"{STUDY_NAME}-appendage")
+
+
+sfu_deploy_appendage.description = ("SFU deployment/retrieval with the (m'/m) term per pedal and the OOP unit rolled "
+                                    "whole (thesis §4.5, Table 4-6)")
+STUDIES[f"{STUDY_NAME}-appendage"] = sfu_deploy_appendage

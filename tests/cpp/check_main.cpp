@@ -134,7 +134,7 @@ void deployingNodes(const BodyModel& b, const VecS<S>& zeta, const S& t, const V
 // straight from the definitions, looping over the nodes.
 template <class S>
 void nodePositions(const Model& model, const OrbitAD& orb, const VecS<S>& q, const S& t, std::vector<Vec3<S>>& p,
-                   std::vector<double>& m) {
+                   std::vector<double>& m, int only = -1) {
   std::vector<Mat3<S>> C;
   std::vector<Vec3<S>> o;
   std::vector<VecS<S>> zeta;
@@ -142,6 +142,7 @@ void nodePositions(const Model& model, const OrbitAD& orb, const VecS<S>& q, con
   p.clear();
   m.clear();
   for (int k = 0; k < model.bodyCount(); ++k) {
+    if (only >= 0 && k != only) continue;
     const BodyModel& b = model.body(k);
     if (b.deploying()) {
       deployingNodes(b, zeta[k], t, o[k], C[k], p, m);
@@ -200,6 +201,30 @@ S lagrangian(const Model& model, const OrbitAD& orb, const VecS<S>& q, const Vec
       for (int s = 0; s < b.shapeCount(); ++s) Ue += 0.5 * now.K(r, s) * zeta[k](r) * zeta[k](s);
   }
   return T - orb.muOverR3(theta) * Ug - Ue;
+}
+
+// Kinetic energy of body k alone, velocities relative to O_c (deployment_model: thesis_appendage).
+template <class S>
+S bodyKinetic(const Model& model, const OrbitAD& orb, const VecS<S>& q, const VecS<S>& qd, const S& t, int k) {
+  using D = Dual<S>;
+  const int n = model.coordinateCount();
+  VecS<D> qD(n);
+  for (int i = 0; i < n; ++i) qD(i) = D(q(i), qd(i));
+  std::vector<Vec3<D>> p;
+  std::vector<double> m;
+  nodePositions<D>(model, orb, qD, D(t, S(1.0)), p, m, k);
+  const Vec3<S> omega = eulerRateMatrix(q(1), q(2)) * Vec3<S>(qd(0) + orb.thetaDot(orb.theta(t)), qd(1), qd(2));
+  S T(0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    Vec3<S> r, rd;
+    for (int a = 0; a < 3; ++a) {
+      r(a) = p[i](a).v;
+      rd(a) = p[i](a).d;
+    }
+    const Vec3<S> v = omega.cross(r) + rd;
+    T += 0.5 * m[i] * v.dot(v);
+  }
+  return T;
 }
 
 // The momentum flux of material entering or leaving a deploying body at its
@@ -277,7 +302,21 @@ void slowEquations(const Model& model, double t, const VectorXd& q, const Vector
     if (nk) rhs.segment(model.offset(k), nk) -= now.C * qd.segment(model.offset(k), nk);
     if (b.deploying()) rhs -= thrustForce(model, orb, k, t, q, qd);
   }
-  if (model.spacecraft().thesisMassRate) {  // Eq. (4.6): (m'/m) dL/dq_dot, the thesis's term
+  using Scope = Spacecraft::MassRateScope;
+  if (model.spacecraft().thesisMassRate && model.spacecraft().massRateScope != Scope::System) {
+    for (int k : model.deployBodies()) {  // per deploying body, m'/m = l_dot / l
+      const BodyModel& b = model.body(k);
+      const double ratio = b.deployProfile().rate(t) / (b.deployStartLength() + b.deployProfile().angle(t));
+      const bool own = model.spacecraft().massRateScope == Scope::Appendage;
+      for (int i = 0; i < n; ++i) {
+        if (!own && (i < model.offset(k) || i >= model.offset(k) + b.modeCount())) continue;
+        VecS<H> qdH = lift(qd);
+        qdH(i).v.d = 1.0;
+        rhs(i) -= ratio * (own ? bodyKinetic<H>(model, orb, lift(q), qdH, H(t), k).v.d
+                               : lagrangian<H>(model, orb, lift(q), qdH, H(t)).v.d);
+      }
+    }
+  } else if (model.spacecraft().thesisMassRate) {  // Eq. (4.6): (m'/m) dL/dq_dot, the thesis's term
     double mass = 0, rate = 0;
     for (int k : model.deployBodies()) {
       const BodyModel& b = model.body(k);
