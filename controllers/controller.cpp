@@ -10,90 +10,41 @@ Controller::Controller(std::string name, std::string description, double stopTim
   info_.description = std::move(description);
   info_.stopTime = stopTime;
   info_.outputInterval = stopTime / 1000.0;
-  Variable time;
-  time.name = "time";
-  time.unit = "s";
-  time.description = "Simulation time";
-  time.causality = "independent";
-  time.variability = "continuous";
-  time.binding = Binding::Time;
-  vars_.push_back(time);
+  vars_.push_back(makeVariable(Binding::Time, "time", "s", "Simulation time"));
 }
 
 int Controller::addInput(const std::string& name, const std::string& unit, const std::string& description) {
-  Variable v;
-  v.name = name;
-  v.unit = unit;
-  v.description = description;
-  v.causality = "input";
-  v.variability = "continuous";
-  v.start = 0.0;
-  v.binding = Binding::Input;
-  v.index = static_cast<int>(u_.size());
-  vars_.push_back(v);
+  vars_.push_back(makeVariable(Binding::Input, name, unit, description, static_cast<int>(u_.size())));
   u_.push_back(0.0);
-  return v.index;
+  return vars_.back().index;
 }
 
 int Controller::addParameter(const std::string& name, const std::string& unit, const std::string& description,
                              double start) {
-  Variable v;
-  v.name = name;
-  v.unit = unit;
-  v.description = description;
-  v.causality = "parameter";
-  v.variability = "tunable";
-  v.initial = "exact";
-  v.start = start;
-  v.binding = Binding::Parameter;
-  v.index = static_cast<int>(p_.size());
-  vars_.push_back(v);
+  vars_.push_back(makeVariable(Binding::Parameter, name, unit, description, static_cast<int>(p_.size())));
+  vars_.back().start = start;
   p_.push_back(start);
-  return v.index;
+  return vars_.back().index;
 }
 
 int Controller::addOutput(const std::string& name, const std::string& unit, const std::string& description) {
-  Variable v;
-  v.name = name;
-  v.unit = unit;
-  v.description = description;
-  v.causality = "output";
-  v.variability = "continuous";
-  v.binding = Binding::Output;
-  v.index = static_cast<int>(y_.size());
-  vars_.push_back(v);
+  vars_.push_back(makeVariable(Binding::Output, name, unit, description, static_cast<int>(y_.size())));
   y_.push_back(0.0);
-  return v.index;
+  return vars_.back().index;
 }
 
 int Controller::addState(const std::string& name, const std::string& unit, const std::string& description,
-                         double nominal) {
-  Variable v;
-  v.name = name;
-  v.unit = unit;
-  v.description = description;
-  v.causality = "local";
-  v.variability = "continuous";
-  v.initial = "exact";
-  v.start = 0.0;
-  v.nominal = nominal;
-  v.binding = Binding::State;
-  v.index = static_cast<int>(x_.size());
-  const int stateRef = static_cast<int>(vars_.size());
-  vars_.push_back(v);
-  Variable d;
-  d.name = "der(" + name + ")";
-  d.unit = unit.empty() ? "" : unit + "/s";
-  d.description = "Rate of " + name;
-  d.causality = "local";
-  d.variability = "continuous";
-  d.derivativeOf = stateRef;
-  d.binding = Binding::Derivative;
-  d.index = v.index;
-  vars_.push_back(d);
-  x_.push_back(0.0);
+                         double nominal, double start) {
+  const int index = static_cast<int>(x_.size()), stateRef = static_cast<int>(vars_.size());
+  vars_.push_back(makeVariable(Binding::State, name, unit, description, index));
+  vars_.back().start = start;
+  vars_.back().nominal = nominal;
+  vars_.push_back(makeVariable(Binding::Derivative, "der(" + name + ")", unit.empty() ? "" : unit + "/s",
+                               "Rate of " + name, index));
+  vars_.back().derivativeOf = stateRef;
+  x_.push_back(start);
   dx_.push_back(0.0);
-  return v.index;
+  return index;
 }
 
 void Controller::finishTable() {

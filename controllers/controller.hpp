@@ -42,7 +42,8 @@ class Controller : public Component {
   int addInput(const std::string& name, const std::string& unit, const std::string& description);
   int addParameter(const std::string& name, const std::string& unit, const std::string& description, double start);
   int addOutput(const std::string& name, const std::string& unit, const std::string& description);
-  int addState(const std::string& name, const std::string& unit, const std::string& description, double nominal);
+  int addState(const std::string& name, const std::string& unit, const std::string& description, double nominal,
+               double start);
   // Fills dependencies once the table is complete: every output on every
   // input and state, every derivative on the states only.
   void finishTable();

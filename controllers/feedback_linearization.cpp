@@ -119,13 +119,17 @@ QuasiOpenLoop::QuasiOpenLoop(const Spacecraft& spacecraft)
   addAttitudeInputs();
   const int n = model_.coordinateCount();
   if (n == 3) throw std::invalid_argument(spacecraft.name + " is rigid: quasi-open-loop control needs flexible coordinates");
+  // The model's flexible states, named and starting as the spacecraft's ("model.<state>").
   const Eigen::VectorXd x0 = model_.initialState();
-  for (int i = 3; i < n; ++i) addState("model.q" + std::to_string(i - 2), "m", "Flexible coordinate of the controller's model", 1e-3);
-  for (int i = 3; i < n; ++i) addState("model.q" + std::to_string(i - 2) + "_rate", "m/s", "Its rate", 1e-3);
-  for (int i = 3; i < n; ++i) {
-    x_[i - 3] = x0(i);
-    x_[n - 3 + i - 3] = x0(n + i);
-  }
+  std::vector<const Variable*> states(2 * n);
+  const VariableTable plant(model_);
+  for (const Variable& v : plant.all())
+    if (v.binding == Binding::State) states[v.index] = &v;
+  for (int rate = 0; rate < 2; ++rate)
+    for (int i = 3; i < n; ++i) {
+      const Variable& v = *states[rate * n + i];
+      addState("model." + v.name, v.unit, "The controller's model: " + v.description, v.nominal, x0(rate * n + i));
+    }
   q_ = qd_ = Eigen::VectorXd::Zero(n);
   rhsFlexible_ = Eigen::VectorXd::Zero(n - 3);
   massFlexible_ = Eigen::LDLT<Eigen::MatrixXd>(n - 3);

@@ -30,15 +30,8 @@ std::vector<int> chainStates(const Model& model, int firstState, int k) {
 
 Variable output(const std::string& name, const std::string& unit, const std::string& description, OutputKind kind,
                 int body = 0, int i = 0, int j = 0) {
-  Variable v;
-  v.name = name;
-  v.unit = unit;
-  v.description = description;
-  v.causality = "output";
-  v.variability = "continuous";
-  v.binding = Binding::Output;
+  Variable v = makeVariable(Binding::Output, name, unit, description, body);
   v.output = kind;
-  v.index = body;
   v.i = i;
   v.j = j;
   return v;
@@ -46,30 +39,36 @@ Variable output(const std::string& name, const std::string& unit, const std::str
 
 Variable param(const std::string& name, const std::string& unit, const std::string& description, ParameterField f,
                int body = -1, int i = 0, int j = 0) {
-  Variable v;
-  v.name = name;
-  v.unit = unit;
-  v.description = description;
-  v.causality = "parameter";
-  v.variability = "tunable";
-  v.initial = "exact";
-  v.binding = Binding::Parameter;
+  Variable v = makeVariable(Binding::Parameter, name, unit, description, body);
   v.field = f;
-  v.index = body;
   v.i = i;
   v.j = j;
   return v;
 }
 }  // namespace
 
+Variable makeVariable(Binding binding, const std::string& name, const std::string& unit,
+                      const std::string& description, int index) {
+  Variable v;
+  v.name = name;
+  v.unit = unit;
+  v.description = description;
+  v.binding = binding;
+  v.index = index;
+  v.variability = "continuous";
+  switch (binding) {
+    case Binding::Time: v.causality = "independent"; break;
+    case Binding::State: v.causality = "local"; v.initial = "exact"; break;
+    case Binding::Derivative: v.causality = "local"; break;
+    case Binding::Input: v.causality = "input"; v.start = 0.0; break;
+    case Binding::Output: v.causality = "output"; break;
+    case Binding::Parameter: v.causality = "parameter"; v.variability = "tunable"; v.initial = "exact"; break;
+  }
+  return v;
+}
+
 VariableTable::VariableTable(const Model& model) : n_(model.coordinateCount()) {
-  Variable time;
-  time.name = "time";
-  time.unit = "s";
-  time.description = "Simulation time";
-  time.causality = "independent";
-  time.variability = "continuous";
-  add(time);
+  add(makeVariable(Binding::Time, "time", "s", "Simulation time"));
   addStates(model);
   addInputs();
   addOutputs(model);
@@ -104,28 +103,16 @@ void VariableTable::addStates(const Model& model) {
   for (int i = 0; i < 2 * n_; ++i) {
     const int c = i % n_;
     const bool rate = i >= n_;
-    Variable v;
-    v.name = names[c] + (rate ? "_rate" : "");
-    v.unit = units[c] + (rate ? "/s" : "");
-    v.description = rate ? "Rate of " + names[c] : descriptions[c];
-    v.causality = "local";
-    v.variability = "continuous";
-    v.initial = "exact";
+    Variable v = makeVariable(Binding::State, names[c] + (rate ? "_rate" : ""), units[c] + (rate ? "/s" : ""),
+                              rate ? "Rate of " + names[c] : descriptions[c], i);
     v.start = x0(i);
     v.nominal = rate ? rateNominal[c] : nominal[c];
-    v.binding = Binding::State;
-    v.index = i;
     add(v);
   }
   for (int i = 0; i < 2 * n_; ++i) {
-    Variable v;
-    v.name = "der(" + vars_[firstState_ + i].name + ")";
-    v.unit = vars_[firstState_ + i].unit + "/s";
-    v.causality = "local";
-    v.variability = "continuous";
+    Variable v = makeVariable(Binding::Derivative, "der(" + vars_[firstState_ + i].name + ")",
+                              vars_[firstState_ + i].unit + "/s", "", i);
     v.derivativeOf = firstState_ + i;
-    v.binding = Binding::Derivative;
-    v.index = i;
     add(v);
   }
 }
@@ -134,17 +121,10 @@ void VariableTable::addInputs() {
   firstInput_ = static_cast<int>(vars_.size());
   const char* names[6] = {"Q_pitch", "Q_roll", "Q_yaw", "torque_x", "torque_y", "torque_z"};
   for (int i = 0; i < 6; ++i) {
-    Variable v;
-    v.name = names[i];
-    v.unit = "N.m";
-    v.description = i < 3 ? std::string("Generalized control torque on ") + kAttitude[i]
-                          : std::string("Body-frame torque on the central body about its ") + kAxis[i - 3] + " axis";
-    v.causality = "input";
-    v.variability = "continuous";
-    v.start = 0;
-    v.binding = Binding::Input;
-    v.index = i;
-    add(v);
+    add(makeVariable(Binding::Input, names[i], "N.m",
+                     i < 3 ? std::string("Generalized control torque on ") + kAttitude[i]
+                           : std::string("Body-frame torque on the central body about its ") + kAxis[i - 3] + " axis",
+                     i));
   }
 }
 

@@ -41,6 +41,12 @@ struct Variable {
   std::vector<int> initialDependencies;   // value references (InitialUnknowns)
 };
 
+// A variable with the FMI attributes its binding implies: time (independent),
+// a state (local, exact start) or its derivative (local), an input (start 0),
+// an output, a tunable parameter (exact start); index as Variable::index.
+Variable makeVariable(Binding binding, const std::string& name, const std::string& unit,
+                      const std::string& description, int index = 0);
+
 class VariableTable {
  public:
   explicit VariableTable(const Model& model);
