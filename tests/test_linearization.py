@@ -40,7 +40,8 @@ def test_the_exact_linearization_agrees_with_central_differences(fel):
 
 def test_eigenvalues_match_the_frequencies_of_free_small_motion(fel):
     """Start on the real part of an eigenvector of a stable oscillatory pair: the linear response is
-    Re(v e^(lambda t)); the zero crossings of the free nonlinear motion give |Im lambda| within 1 %."""
+    Re(v e^(lambda t)); the zero crossings of the free nonlinear motion give |Im lambda| (measured:
+    pitch 7e-9, the first three appendage modes 2e-11 relative)."""
     fmu, linear = fel
     A = np.asarray(linear.A)
     names = [s.replace("__", ".") for s in linear.state_labels]
@@ -67,7 +68,8 @@ def test_eigenvalues_match_the_frequencies_of_free_small_motion(fel):
         crossings = crossings - (y[:-1][np.sign(y[:-1]) != np.sign(y[1:])]
                                  / np.diff(y)[np.sign(y[:-1]) != np.sign(y[1:])]) * (t[1] - t[0])
         measured = math.pi / np.mean(np.diff(crossings))
-        assert measured == pytest.approx(eigenvalues[k].imag, rel=0.01), names[dominant]
+        # The issue asks for 1 %; the zero crossings of 4 periods at 8000 samples resolve ~1e-8.
+        assert measured == pytest.approx(eigenvalues[k].imag, rel=1e-6), names[dominant]
         checked += 1
     assert checked == 4
 
