@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+import yaml
 from scipy.optimize import brentq
 
 from orbiflex.cli import main
@@ -90,3 +91,31 @@ def test_lqr_from_the_command_line_holds_the_unstable_fel(capsys):
     # The final error is the largest |angle|: here the equilibrium's yaw, 0.7437 deg (§4.2).
     final = float(next(line for line in out.splitlines() if "final error" in line).split()[-1])
     assert final == pytest.approx(0.7437, abs=0.05)
+
+
+def test_a_loop_file_of_controller_fmus_gives_the_built_in_run(tmp_path, capsys):
+    """The flt FMU wired by a loop file (names spelled out) runs the same loop as --controller qclc."""
+    from orbiflex.controller_fmus import build_controller_fmu, flt_gains
+    from orbiflex.errors import ConfigError
+    from orbiflex.loop_blocks import load_loop
+
+    build_controller_fmu(INSAT, "flt", tmp_path / "flt.fmu")
+    n = 2 * math.pi / 86164.1
+    loop = tmp_path / "loop.yaml"
+    connections = {name: name for name in ("pitch", "roll", "yaw", "pitch_rate", "roll_rate", "yaw_rate")}
+    loop.write_text(yaml.safe_dump({"controllers": [{
+        "fmu": "flt.fmu", "parameters": flt_gains(n, kp_bar=36e4, kv_bar=1.2e3), "connections": connections,
+        "outputs": {"Q_pitch": "Q_pitch", "Q_roll": "Q_roll", "Q_yaw": "Q_yaw"}}]}))
+    wired = run_control(INSAT, None, loop=loop, orbits=0.002, fmu_dir=tmp_path)
+    built_in = run_control(INSAT, "qclc", gains={"kp_bar": 36e4, "kv_bar": 1.2e3}, orbits=0.002, fmu_dir=tmp_path)
+    for name, value in built_in.metrics.items():
+        assert wired.metrics[name] == pytest.approx(value, rel=1e-9), name
+    bad = [({"controllers": [{"fmu": "flt.fmu", "paramters": {}}]}, r"controllers\[0\].paramters is not a valid key "
+            r"\(did you mean 'parameters'"),
+           ({"controllers": [{"fmu": "nothere.fmu"}]}, r"controllers\[0\].fmu names .*nothere.fmu, which does not"),
+           ({"controllers": [{"fmu": "flt.fmu", "parameters": {"kp.pitch": ".1"}}]}, "kp.pitch must be a finite"),
+           ({"controller": []}, "must hold exactly one key, controllers")]
+    for content, message in bad:
+        loop.write_text(yaml.safe_dump(content))
+        with pytest.raises(ConfigError, match=message):
+            load_loop(loop)

@@ -3,7 +3,7 @@
 ::
 
     orbiflex build CONFIG.yaml [-o FILE.fmu] [--controller flt|qclc|qolc|pd]
-    orbiflex control CONFIG.yaml --controller flt|qclc|qolc|pd|lqr [--orbits N] [--kp-bar K --kv-bar K |
+    orbiflex control CONFIG.yaml (--controller flt|qclc|qolc|pd|lqr | --loop LOOP.yaml) [--orbits N] [--kp-bar K --kv-bar K |
                      --kp K --kv K | --kd K] [--switch-on S] [--bandwidth W] [--torque-max T]
                      [--lqr-weights DEG DEG/S N.M] [--set NAME=VALUE ...] [--sample-time S]
                      [--output FILE.csv] [--plot FILE.png]
@@ -78,10 +78,13 @@ def _parser():
 
     control = commands.add_parser("control", help="closed loop: the spacecraft under a controller, with metrics")
     control.add_argument("config", metavar="CONFIG.yaml", help="spacecraft configuration")
-    control.add_argument("--controller", required=True, choices=("flt", "qclc", "qolc", "pd", "lqr"),
-                         help="flt/qclc: feedback linearization on the plant's M~, F~ (Eq. 5.8); qolc: "
-                         "quasi-open loop (§5.3.1); pd: body-frame PD with saturation; lqr: LQR on the "
-                         "exact linearization")
+    which = control.add_mutually_exclusive_group(required=True)
+    which.add_argument("--controller", choices=("flt", "qclc", "qolc", "pd", "lqr"),
+                       help="flt/qclc: feedback linearization on the plant's M~, F~ (Eq. 5.8); qolc: "
+                       "quasi-open loop (§5.3.1); pd: body-frame PD with saturation; lqr: LQR on the "
+                       "exact linearization")
+    which.add_argument("--loop", metavar="LOOP.yaml", help="controller FMUs and their connections by name "
+                       "(format: orbiflex.loop_blocks.load_loop)")
     control.add_argument("--orbits", type=float, default=0.01, help="orbits to simulate (default 0.01)")
     control.add_argument("--kp-bar", type=float, help="flt/qclc/qolc position gain in orbit-rate units (36e4)")
     control.add_argument("--kv-bar", type=float, help="flt/qclc/qolc velocity gain in orbit-rate units (1.2e3)")
@@ -170,7 +173,8 @@ def _control(arguments):
     run = run_control(arguments.config, arguments.controller, orbits=arguments.orbits, gains=gains,
                       switch_on_time=arguments.switch_on, bandwidth=arguments.bandwidth,
                       torque_max=arguments.torque_max, lqr_weights=arguments.lqr_weights,
-                      parameters=parse_assignments(arguments.assignments), sample_time=arguments.sample_time)
+                      parameters=parse_assignments(arguments.assignments), sample_time=arguments.sample_time,
+                      loop=arguments.loop)
     print(f"{run.description}: {arguments.orbits:g} orbit(s), {time.perf_counter() - wall_start:.1f} s wall time")
     width = max(len(name) for name in run.metrics)
     for name, value in run.metrics.items():

@@ -29,7 +29,7 @@ from .controller_fmus import CONTROLLER_KINDS, build_controller_fmu, flt_gains
 from .errors import SimulationError
 from .fmu import PlantFunction
 from .linearization import linearize
-from .loop_blocks import ControllerFmu
+from .loop_blocks import ControllerFmu, load_loop
 from .plots import ATTITUDE_NAMES, TIP_SUFFIXES
 from .sweep import POINTING_OUTPUT, point_metrics
 
@@ -51,15 +51,16 @@ class ControlRun:
 
 
 def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, bandwidth=None, torque_max=None,
-                lqr_weights=(0.01, 0.01, 0.1), parameters=None, sample_time=None, rtol=1e-8, fmu_dir=None):
-    """Simulate ``config`` under the controller ``kind`` for ``orbits`` orbits.
+                lqr_weights=(0.01, 0.01, 0.1), parameters=None, sample_time=None, rtol=1e-8, fmu_dir=None,
+                loop=None):
+    """Simulate ``config`` under the controller ``kind`` (or the loop file ``loop``) for ``orbits`` orbits.
 
     Parameters
     ----------
     config : path-like
         The spacecraft YAML.
-    kind : str
-        One of :data:`CONTROL_CHOICES`.
+    kind : str or None
+        One of :data:`CONTROL_CHOICES`; None with ``loop``.
     orbits : float, optional
         Run length in orbits.
     gains : dict, optional
@@ -80,12 +81,17 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
         Integration tolerance.
     fmu_dir : path-like, optional
         Where the FMUs are built (default ``build/fmus``).
+    loop : path-like, optional
+        A loop file of controller FMUs and their connections (:func:`orbiflex.loop_blocks.load_loop`)
+        instead of ``kind``.
 
     Returns
     -------
     ControlRun
     """
-    if kind not in CONTROL_CHOICES:
+    if (kind is None) == (loop is None):
+        raise SimulationError("give a controller kind or a loop file (one of them)")
+    if loop is None and kind not in CONTROL_CHOICES:
         raise SimulationError(f"--controller must be one of {', '.join(CONTROL_CHOICES)} (got {kind!r})")
     if not (math.isfinite(orbits) and orbits > 0):
         raise SimulationError(f"orbits must be finite and > 0 (got {orbits!r})")
@@ -105,7 +111,9 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
     tips = [name for name in outputs if name.endswith(TIP_SUFFIXES)]
     pointing = POINTING_OUTPUT in outputs
     gains = dict(gains or {})
-    if kind == "lqr":
+    if loop is not None:
+        controller, description, torques = load_loop(loop), f"the controllers of {loop}", None
+    elif kind == "lqr":
         controller, description = _lqr(plant, parameters, lqr_weights, gains)
         torques = ATTITUDE_INPUTS
     else:
@@ -121,6 +129,8 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
     record = tips + [POINTING_OUTPUT] * pointing
     result = simulate_closed_loop(plant, controller, t_end=t_end, parameters=parameters, record=record,
                                   sample_time=sample_time, rtol=rtol)
+    if torques is None:   # a loop file: the plant inputs its controllers drive
+        torques = [name for name, values in result["inputs"].items() if np.any(values != 0)] or ATTITUDE_INPUTS
     metrics = point_metrics(result, settling=("relative", 0.02), tips=tips,
                             pointing_time=t_end if pointing else None, torques=torques)
     return ControlRun(result=result, metrics=metrics, description=f"{config.stem}: {description}", period=period)

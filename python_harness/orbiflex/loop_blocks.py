@@ -28,7 +28,7 @@ import numpy as np
 from .errors import SimulationError
 from .fmu import PlantFunction
 
-__all__ = ["Block", "ControllerFmu", "LinearController", "as_block", "plant_name"]
+__all__ = ["Block", "ControllerFmu", "LinearController", "as_block", "load_loop", "plant_name"]
 
 
 def plant_name(label):
@@ -287,3 +287,72 @@ def as_block(controller, plant, *, sample_time=None):
     if block.sample_time is None and sample_time is not None and block.nx == 0:
         block.sample_time = sample_time
     return block
+
+
+#: Keys of one controller in a loop file (:func:`load_loop`).
+LOOP_CONTROLLER_KEYS = ("fmu", "connections", "outputs", "parameters", "sample_time")
+
+
+def load_loop(path):
+    """The controller FMUs of a small YAML loop file, for :func:`orbiflex.closed_loop.simulate_closed_loop`.
+
+    ::
+
+        controllers:
+          - fmu: insat2_flt.fmu            # relative to the file
+            parameters: {kp.pitch: 1.9e-3} # SI
+            connections: {pitch: pitch}    # controller input: plant variable (default: same name)
+            outputs: {Q_pitch: Q_pitch}    # controller output: plant input (default: same names)
+            sample_time: 1.0               # optional: sampled and held [s]
+
+    Returns
+    -------
+    list of ControllerFmu
+        Their names are checked against the FMUs when the loop starts.
+
+    Raises
+    ------
+    ConfigError
+        Naming the file and the field: a missing FMU file, an unknown key (with the nearest
+        one), a mapping that is not ``name: name``, a non-finite number.
+    """
+    from pathlib import Path
+
+    from .config import read_config_data
+    from .errors import ConfigError
+
+    path = Path(path)
+    data = read_config_data(path)
+    if not isinstance(data, dict) or set(data) != {"controllers"} or not isinstance(data["controllers"], list) \
+            or not data["controllers"]:
+        raise ConfigError("must hold exactly one key, controllers: a non-empty list", path=path)
+    loop = []
+    for k, entry in enumerate(data["controllers"]):
+        field = f"controllers[{k}]"
+        if not isinstance(entry, dict) or "fmu" not in entry:
+            raise ConfigError("must be a mapping with at least the key fmu", path=path, field=field)
+        for key in entry:
+            if key not in LOOP_CONTROLLER_KEYS:
+                near = difflib.get_close_matches(key, LOOP_CONTROLLER_KEYS, n=1)
+                raise ConfigError(f"is not a valid key ({'did you mean ' + repr(near[0]) + '? ' if near else ''}"
+                                  f"valid keys: {', '.join(LOOP_CONTROLLER_KEYS)})", path=path, field=f"{field}.{key}")
+        fmu = path.parent / str(entry["fmu"])
+        if not fmu.is_file():
+            raise ConfigError(f"names {fmu}, which does not exist", path=path, field=f"{field}.fmu")
+        for key in ("connections", "outputs"):
+            mapping = entry.get(key, {})
+            if not isinstance(mapping, dict) or not all(isinstance(a, str) and isinstance(b, str)
+                                                        for a, b in mapping.items()):
+                raise ConfigError("must map variable names to variable names", path=path, field=f"{field}.{key}")
+        parameters = entry.get("parameters", {})
+        if not isinstance(parameters, dict):
+            raise ConfigError("must map parameter names to numbers", path=path, field=f"{field}.parameters")
+        for name, value in [*parameters.items(), *([("sample_time", entry["sample_time"])]
+                                                  if "sample_time" in entry else [])]:
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ConfigError(f"must be a finite number (got {value!r})", path=path, field=f"{field}.{name}")
+        if "sample_time" in entry and not entry["sample_time"] > 0:
+            raise ConfigError(f"must be > 0 s (got {entry['sample_time']!r})", path=path, field=f"{field}.sample_time")
+        loop.append(ControllerFmu(fmu, connections=entry.get("connections"), outputs=entry.get("outputs"),
+                                  parameters=parameters, sample_time=entry.get("sample_time")))
+    return loop
