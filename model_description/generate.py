@@ -10,6 +10,7 @@ Usage: ``python -m model_description.generate TABLE.json OUT.xml`` or
 from __future__ import annotations
 
 import json
+import math
 import sys
 import uuid
 import xml.etree.ElementTree as ET
@@ -45,12 +46,23 @@ def _fmt(x: float) -> str:
     return repr(float(x))
 
 
-def _unit_definitions(used: set[str]) -> ET.Element:
+def _units(table: dict) -> dict:
+    """:data:`UNITS` with the thesis's orbit-rate units for gains (§5.2: the true anomaly as the
+    independent variable): K_p [1/s2] shown as K_p / n^2 and K_v [1/s] as K_v / n, where n = 2 pi /
+    period is the orbital rate of the FMU's spacecraft (the default experiment is one orbit)."""
+    n = 2 * math.pi / table["period"]
+    units = dict(UNITS)
+    units["1/s2"] = (UNITS["1/s2"][0], [("orbit_rate2", 1 / n**2)])
+    units["1/s"] = (UNITS["1/s"][0], [("orbit_rate", 1 / n)])
+    return units
+
+
+def _unit_definitions(used: set[str], units: dict) -> ET.Element:
     defs = ET.Element("UnitDefinitions")
     for name in sorted(used):
-        if name not in UNITS:
+        if name not in units:
             raise ValueError(f"unit {name!r} has no definition in model_description/generate.py")
-        base, displays = UNITS[name]
+        base, displays = units[name]
         unit = ET.SubElement(defs, "Unit", name=name)
         ET.SubElement(unit, "BaseUnit", {k: _fmt(v) if k == "factor" else str(v) for k, v in base.items()})
         for display, factor in displays:
@@ -87,7 +99,8 @@ def render(table: dict) -> str:
         "providesDirectionalDerivative": "true" if table.get("provides_directional_derivative") else "false",
         "canNotUseMemoryManagementFunctions": "true",
     })
-    root.append(_unit_definitions({v["unit"] for v in variables if v["unit"]}))
+    units = _units(table)
+    root.append(_unit_definitions({v["unit"] for v in variables if v["unit"]}, units))
     cats = ET.SubElement(root, "LogCategories")
     ET.SubElement(cats, "Category", name="logStatusError", description="Errors")
     ET.SubElement(cats, "Category", name="logAll", description="Everything")
@@ -106,9 +119,9 @@ def render(table: dict) -> str:
         real = {}
         if v["unit"]:
             real["unit"] = v["unit"]
-            displays = UNITS[v["unit"]][1]
-            if displays and v["unit"].startswith("rad"):
-                real["displayUnit"] = displays[0][0]
+            displays = units[v["unit"]][1]
+            if displays and (v["unit"].startswith("rad") or v["unit"] in ("1/s", "1/s2")):
+                real["displayUnit"] = displays[0][0]   # degrees; gains in orbit-rate units
         if "start" in v:
             real["start"] = _fmt(v["start"])
         if "nominal" in v:

@@ -218,3 +218,20 @@ def test_bad_loops_are_refused_before_integrating(fmus):
         simulate_closed_loop(plant, ControllerFmu(flt), t_end=1.0, x0=[0.0, 0.0])
     with pytest.raises(BuildError, match="kp_bar must be finite"):
         flt_gains(1e-3, kp_bar=[1.0, math.nan, 1.0])
+
+
+def test_gains_show_in_the_thesis_orbit_rate_units(fmus):
+    """The FLT FMU's gains are SI; their display units are the thesis's orbit-rate units (§5.2), so
+    an FMI tool shows the default K_p, K_v as 36e4 and 1.2e3 (K_p = k_p n^2, K_v = k_v n)."""
+    from fmpy import read_model_description
+
+    _, controllers, period = fmus
+    description = read_model_description(str(controllers["flt"]))
+    variables = {v.name: v for v in description.modelVariables}
+    n = 2 * math.pi / period
+    for name, shown, power in (("kp.pitch", 36e4, 2), ("kv.yaw", 1.2e3, 1)):
+        variable = variables[name]
+        unit = next(u for u in description.unitDefinitions if u.name == variable.unit)
+        factor = next(d.factor for d in unit.displayUnits if d.name == variable.displayUnit)
+        assert factor == pytest.approx(n ** -power, rel=1e-12)
+        assert float(variable.start) * factor == pytest.approx(shown, rel=1e-12)
