@@ -210,6 +210,8 @@ def test_bad_loops_are_refused_before_integrating(fmus):
         (control.ss([], [], [], [[1.0]], inputs=["pitchh"], outputs=["Q_pitch"]), "reads 'pitchh'"),
         (control.ss([], [], [], [[1.0]], inputs=["pitch"], outputs=["pitch"]), "drives 'pitch', which is not an input"),
         (42, "a controller must be"),
+        (control.ss([], [], [], [[1.0]], inputs=["angular_acceleration__x"], outputs=["Q_pitch"]),
+         "reads angular_acceleration.x, which depend.* on the plant's inputs"),
     ]
     for controller, message in cases:
         with pytest.raises(SimulationError, match=message):

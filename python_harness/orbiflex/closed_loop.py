@@ -165,7 +165,7 @@ class _Loop:
         self.plant, self.blocks, self.input_names = plant, blocks, input_names
         self.nx = plant.nx
         reads = sorted({name for b in blocks for name in b.reads})
-        self.reads = reads
+        _refuse_algebraic_loops(plant, reads)
         self._read_refs = [plant.vr(n) for n in reads]
         self._read_index = {b: [reads.index(n) for n in b.reads] for b in blocks}
         self._input_refs = [plant.vr(n) for n in input_names]
@@ -249,6 +249,17 @@ class _Loop:
                 inputs.append([u[n] for n in self.input_names])
             z = solution.y[:, -1]
         return np.array(times), np.array(states), np.array(inputs)
+
+
+def _refuse_algebraic_loops(plant, reads):
+    """A controller may not read a plant output that depends on the plant's inputs (an
+    acceleration, say): with it in the loop the inputs would be defined by themselves."""
+    feedthrough = {unknown.variable.name for unknown in plant.description.outputs
+                   if any(v.causality == "input" for v in (unknown.dependencies or []))}
+    looped = sorted(set(reads) & feedthrough)
+    if looped:
+        raise SimulationError(f"a controller reads {', '.join(looped)}, which depend(s) on the plant's inputs "
+                              "(an algebraic loop); feed back states or outputs without feedthrough")
 
 
 def _is_multiple(t, step):

@@ -167,10 +167,6 @@ class _IOSystemBlock(Block):
     def update(self, t, xc, y):
         return self.derivatives(t, xc, y)  # for a discrete system, dynamics() is the next state
 
-    @property
-    def x0(self):
-        return np.zeros(self.nx)
-
 
 class ControllerFmu(Block):
     """A controller FMU (Model Exchange) connected to the plant by variable names.
