@@ -108,9 +108,11 @@ void Controller::reset() {
 void Controller::ensureComputed() {
   if (computed_) return;
   compute(time_ - startTime_);
-  for (std::size_t i = 0; i < y_.size(); ++i)
-    if (!std::isfinite(y_[i])) throw std::runtime_error("output " + std::to_string(i) + " of " + info_.name +
-                                                        " is not finite at t = " + std::to_string(time_) + " s");
+  for (const Variable& v : vars_) {
+    const bool computedHere = v.binding == Binding::Output || v.binding == Binding::Derivative;
+    if (computedHere && !std::isfinite(v.binding == Binding::Output ? y_[v.index] : dx_[v.index]))
+      throw std::runtime_error(v.name + " of " + info_.name + " is not finite at t = " + std::to_string(time_) + " s");
+  }
   computed_ = true;
 }
 

@@ -2,6 +2,7 @@
 // harness (orbiflex build --controller): {"type": "flt" | "qolc" | "pd",
 // "orbital_rate": rad/s, "parameters": {name: start value}, and for pd
 // "inertia": [I_x, I_y, I_z] kg m^2, "bandwidth": rad/s, "torque_max": N m}.
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -16,8 +17,9 @@ namespace orbiflex {
 namespace {
 
 double positive(const nlohmann::json& j, const std::string& key, const std::string& file) {
-  if (!j.contains(key) || !j.at(key).is_number() || !(j.at(key).get<double>() > 0))
-    throw std::invalid_argument(file + ": " + key + " must be a number > 0");
+  if (!j.contains(key) || !j.at(key).is_number() || !(j.at(key).get<double>() > 0) ||
+      !std::isfinite(j.at(key).get<double>()))
+    throw std::invalid_argument(file + ": " + key + " must be a finite number > 0");
   return j.at(key).get<double>();
 }
 
@@ -43,7 +45,12 @@ std::unique_ptr<Component> makeController(const std::string& directory) {
     if (!j.contains("inertia") || !j.at("inertia").is_array() || j.at("inertia").size() != 3)
       throw std::invalid_argument(file + ": inertia must be three moments of inertia [kg m^2]");
     Eigen::Vector3d inertia;
-    for (int i = 0; i < 3; ++i) inertia(i) = j.at("inertia").at(i).get<double>();
+    for (int i = 0; i < 3; ++i) {
+      const nlohmann::json& value = j.at("inertia").at(i);
+      if (!value.is_number() || !(value.get<double>() > 0) || !std::isfinite(value.get<double>()))
+        throw std::invalid_argument(file + ": inertia must be three finite moments of inertia > 0 [kg m^2]");
+      inertia(i) = value.get<double>();
+    }
     controller = std::make_unique<PdAttitude>(inertia, positive(j, "bandwidth", file), positive(j, "torque_max", file),
                                               2 * M_PI / positive(j, "orbital_rate", file));
   } else {

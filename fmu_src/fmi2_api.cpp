@@ -158,6 +158,8 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     return inst.release();
   } catch (const std::exception& e) {
     inst->log(fmi2Error, "logStatusError", std::string("fmi2Instantiate: ") + e.what());
+  } catch (...) {
+    inst->log(fmi2Error, "logStatusError", "fmi2Instantiate: unknown error");
   }
   return nullptr;
 }
@@ -301,8 +303,12 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size
     if (count < 2) throw FmiError("serialized FMU state is truncated");
     std::vector<double> v(count);
     std::memcpy(v.data(), bytes, count * sizeof(double));
+    const bool modeValid = v[0] == std::floor(v[0]) && v[0] >= 0 && v[0] <= static_cast<double>(Mode::Terminated);
+    if (!modeValid || !(v[1] >= 0 && v[1] == std::floor(v[1]) && v[1] <= static_cast<double>(count - 2)))
+      throw FmiError("serialized FMU state is malformed or truncated");
     const auto n = static_cast<size_t>(v[1]);
-    if (count < 2 + n) throw FmiError("serialized FMU state is truncated");
+    for (size_t i = 2; i < 2 + n; ++i)
+      if (std::isnan(v[i])) throw FmiError("serialized FMU state holds a NaN");  // +inf: no next event
     auto s = std::make_unique<Snapshot>();
     s->mode = static_cast<Mode>(static_cast<int>(v[0]));
     s->state.assign(v.begin() + 2, v.begin() + 2 + n);

@@ -101,13 +101,13 @@ def test_flt_with_zero_order_hold_tracks_the_closed_form_and_holds_the_torque(ri
     closed_form = E0 * (1 + w * t) * np.exp(-w * t)
     deviation = np.max(np.abs(run["states"]["pitch"] - closed_form))
     assert 1e-6 * E0 < deviation < 1e-2 * E0                      # not continuous, but close
-    # held between samples: one value per interval (k Ts, (k+1) Ts]
-    sample = np.ceil(t / sample_time - 1e-9).astype(int)
+    # Held over [k Ts, (k+1) Ts): at every sample instant the time appears twice (before and after
+    # the new value), and between the instants the torque is constant.
     torque = run["inputs"]["Q_roll"]
-    for k in np.unique(sample[1:]):
-        values = torque[sample == k]
-        assert np.all(values == values[0])
-    assert len(np.unique(torque)) >= 100 / sample_time
+    jumps = np.flatnonzero(np.diff(t) == 0) + 1
+    assert np.allclose(t[jumps], sample_time * np.arange(1, round(100.0 / sample_time)), rtol=0, atol=1e-9)
+    for segment in np.split(torque, jumps):
+        assert np.all(segment == segment[0])
 
 
 def test_unknown_input_is_rejected_before_integrating(rigid_insat2):

@@ -66,7 +66,7 @@ def test_bad_control_requests_are_clear_errors(tmp_path, capsys):
         run_control(INSAT, "pd", gains={"kv": 1.0}, fmu_dir=tmp_path)
     with pytest.raises(OrbiflexError, match="needs a YAML configuration"):
         run_control(tmp_path / "insat2.fmu", "flt", fmu_dir=tmp_path)
-    with pytest.raises(OrbiflexError, match=r"insat2.yaml \(pd controller\): controller.json: torque_max must be a number > 0"):
+    with pytest.raises(OrbiflexError, match=r"insat2.yaml \(pd controller\): controller.json: torque_max must be a finite number > 0"):
         run_control(INSAT, "pd", torque_max=-1.0, fmu_dir=tmp_path)
     assert main(["control", str(INSAT), "--controller", "lqr", "--kp", "1"]) == 1
     assert "lqr takes weights" in capsys.readouterr().err

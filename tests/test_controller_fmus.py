@@ -237,3 +237,32 @@ def test_gains_show_in_the_thesis_orbit_rate_units(fmus):
         factor = next(d.factor for d in unit.displayUnits if d.name == variable.displayUnit)
         assert factor == pytest.approx(n ** -power, rel=1e-12)
         assert float(variable.start) * factor == pytest.approx(shown, rel=1e-12)
+
+
+def test_the_loop_processes_the_plant_time_events(tmp_path):
+    """configs/sfu.yaml deploys at a constant rate over [0, 600] s: the stop is a time event whose
+    impulse changes the rates. With no torque the closed loop must follow fmpy's own event-handling
+    CVode run."""
+    from orbiflex.simulate import simulate
+
+    sfu = fmu_for(CONFIGS / "sfu.yaml", tmp_path)
+    t_end = 700.0
+    loop = simulate_closed_loop(sfu, lambda t, x, plant: {}, t_end=t_end, rtol=1e-10)
+    with __import__("orbiflex.fmu", fromlist=["PlantFunction"]).PlantFunction(sfu) as p:
+        period = p.get(["orbit.period"])[0]
+    free = simulate(sfu, orbits=t_end / period, rtol=1e-10, progress=False)
+    for name in ("pitch", "pitch_rate"):
+        scale = np.abs(free[name]).max()
+        assert abs(loop["states"][name][-1] - free[name][-1]) < 1e-6 * scale, name
+    # The jump at 600 s is recorded: the time appears twice, with the rates before and after.
+    at_stop = np.flatnonzero(np.isclose(loop["time"], 600.0, rtol=0, atol=1e-9))
+    assert len(at_stop) == 2
+
+
+def test_every_block_is_sampled_once_per_instant():
+    """Two discrete counters at dt = 0.1 s and 0.3 s over 1 s: 10 and 4 updates (t = 0 included),
+    although 3 x 0.1 is not 0.3 in floating point."""
+    from orbiflex.closed_loop import _merged_instants
+
+    instants = _merged_instants([k * 0.1 for k in range(1, 10)] + [k * 0.3 for k in range(1, 4)], 1.0)
+    assert len(instants) == 9 + 0  # 0.3, 0.6, 0.9 merge with 3 x 0.1, 6 x 0.1, 9 x 0.1

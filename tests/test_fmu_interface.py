@@ -111,7 +111,7 @@ def test_a_non_physical_parameter_fails_initialization_cleanly(tree_fmu):
         PlantFunction(tree_fmu, parameters={"tipmass.mass": -270.0})
 
 
-def test_instantiation_with_a_bad_spacecraft_fails_cleanly(tree_fmu, tmp_path, capfd):
+def test_instantiation_with_a_bad_spacecraft_fails_cleanly(tree_fmu, tmp_path):
     bad = tmp_path / "bad.fmu"
     with zipfile.ZipFile(tree_fmu) as src, zipfile.ZipFile(bad, "w") as dst:
         for item in src.infolist():
@@ -121,7 +121,5 @@ def test_instantiation_with_a_bad_spacecraft_fails_cleanly(tree_fmu, tmp_path, c
                 cfg["bodies"][1]["parent"] = "nowhere"
                 data = json.dumps(cfg).encode()
             dst.writestr(item, data)
-    md, fmu = instantiate(bad, tmp_path)
-    with pytest.raises(Exception):
-        fmu.instantiate()
-    assert "boom.parent names no body (got nowhere)" in capfd.readouterr().out
+    with pytest.raises(SimulationError, match=re.escape("boom.parent names no body (got nowhere)")):
+        PlantFunction(bad)   # fmi2Instantiate returns NULL; its logged message becomes the error

@@ -226,29 +226,60 @@ class _Loop:
         return z
 
     def integrate(self, z, t_end, options):
-        """Piecewise between the sample instants; returns times, states and the plant inputs at them."""
+        """Piecewise between the sample instants and the plant's time events (a constant-rate
+        deployment's impulses); returns times, states and the plant inputs at them. At a sample
+        instant or an event the time appears twice: before and after the jump."""
         sampled = [b for b in self.blocks if b.sample_time is not None]
-        instants = sorted({0.0, t_end} | {k * b.sample_time for b in sampled
-                                           for k in range(1, int(math.ceil(t_end / b.sample_time - 1e-9)))})
+        pending = _merged_instants([k * b.sample_time for b in sampled
+                                    for k in range(1, int(math.ceil(t_end / b.sample_time - 1e-9)))], t_end)
         held = {}
         z = self.sample(0.0, z, sampled, held)  # validates every sampled block at t = 0
         self.inputs(0.0, z, held)               # and every continuous one
         times, states, inputs = [], [], []
-        for t0, t1 in zip(instants[:-1], instants[1:]):
-            if t0 > 0:
-                z = self.sample(t0, z, [b for b in sampled if _is_multiple(t0, b.sample_time)], held)
+        t0 = 0.0
+        while t0 < t_end and not _same_time(t0, t_end):
+            t1 = min(pending[0] if pending else t_end, t_end)
+            event = self.plant.next_event
+            if event is not None and event > t0 and not _same_time(event, t0):
+                t1 = min(t1, event)
             solution = solve_ivp(lambda t, y: self.rhs(t, y, held), (t0, t1), z, **options)
             if not solution.success:
                 raise SimulationError(f"{self.plant.path.name}: integration failed at t = {solution.t[-1]:.6g} s: "
                                       f"{solution.message}")
-            first = 0 if not times else 1
-            for t, y in zip(solution.t[first:], solution.y.T[first:]):
-                u = self.inputs(t, y, held)[0]
-                times.append(t)
-                states.append(y)
-                inputs.append([u[n] for n in self.input_names])
-            z = solution.y[:, -1]
+            for t, y in zip(solution.t, solution.y.T):
+                self._record(t, y, held, times, states, inputs)
+            z = solution.y[:, -1].copy()
+            if event is not None and _same_time(t1, event):
+                z[:self.nx] = self.plant.time_event(z[:self.nx], t=t1)
+            if pending and _same_time(t1, pending[0]):
+                pending.pop(0)
+                z = self.sample(t1, z, [b for b in sampled if _is_multiple(t1, b.sample_time)], held)
+            t0 = t1
+        self._record(t0, z, held, times, states, inputs)
         return np.array(times), np.array(states), np.array(inputs)
+
+    def _record(self, t, z, held, times, states, inputs):
+        """Append (t, z) and the plant inputs there, unless it only repeats the last row."""
+        u = self.inputs(t, z, held)[0]
+        row = [u[n] for n in self.input_names]
+        if times and times[-1] == t and np.array_equal(states[-1], z) and inputs[-1] == row:
+            return   # a segment's start that continues the last one without a jump
+        times.append(t)
+        states.append(np.array(z))
+        inputs.append(row)
+
+
+def _same_time(a, b):
+    return abs(a - b) <= 1e-9 * max(1.0, abs(a), abs(b))
+
+
+def _merged_instants(instants, t_end):
+    """Sorted instants in (0, t_end), those within rounding of each other merged into one."""
+    merged = []
+    for t in sorted(instants):
+        if 0 < t < t_end and not _same_time(t, t_end) and not (merged and _same_time(t, merged[-1])):
+            merged.append(t)
+    return merged
 
 
 def _refuse_algebraic_loops(plant, reads):

@@ -113,8 +113,8 @@ def controller_resources(config_path, kind, *, parameters=None, inertia=None, ba
                          bandwidth=float(bandwidth if bandwidth is not None else PD_BANDWIDTH_ORBIT_RATES * n),
                          torque_max=float(torque_max))
     for name, value in resources["parameters"].items():
-        if not math.isfinite(float(value)):
-            raise BuildError(f"controller parameter {name} = {value} is not finite")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise BuildError(f"controller parameter {name} must be a finite number (got {value!r})")
     return resources
 
 

@@ -37,24 +37,30 @@ class PlantFunction:
         self.variables = {v.name: v for v in self.description.modelVariables}
         self.state_names = [d.variable.derivative.name for d in self.description.derivatives]
         self.nx = len(self.state_names)
-        self._fmu = FMU2Model(guid=self.description.guid, unzipDirectory=self._dir,
-                              modelIdentifier=self.description.modelExchange.modelIdentifier,
-                              instanceName="orbiflex")
-        self._messages = []
-        self._callbacks = self._logging_callbacks()
-        self._call(self._fmu.instantiate, False, self._callbacks)
-        self._fmu.setupExperiment(startTime=0.0)
-        self._fmu.enterInitializationMode()
-        if parameters:
-            self.set(parameters)
-        self._call(self._fmu.exitInitializationMode)
-        self._fmu.newDiscreteStates()
-        self._fmu.enterContinuousTimeMode()
-        self._x = (ctypes.c_double * self.nx)()
-        self._dx = (ctypes.c_double * self.nx)()
-        if self.nx:
-            self._fmu.getContinuousStates(self._x, self.nx)
-        self.x0 = np.array(self._x[:])
+        self._fmu = None
+        self._instantiated = False
+        try:
+            self._fmu = FMU2Model(guid=self.description.guid, unzipDirectory=self._dir,
+                                  modelIdentifier=self.description.modelExchange.modelIdentifier,
+                                  instanceName="orbiflex")
+            self._messages = []
+            self._callbacks = self._logging_callbacks()
+            self._call(self._fmu.instantiate, False, self._callbacks)
+            self._instantiated = True
+            self._fmu.setupExperiment(startTime=0.0)
+            self._fmu.enterInitializationMode()
+            if parameters:
+                self.set(parameters)
+            self._call(self._fmu.exitInitializationMode)
+            self.next_event = self._event_update()   # [s] the next time event, or None
+            self._x = (ctypes.c_double * self.nx)()
+            self._dx = (ctypes.c_double * self.nx)()
+            if self.nx:
+                self._call(self._fmu.getContinuousStates, self._x, self.nx)
+            self.x0 = np.array(self._x[:])
+        except BaseException:
+            self.close()   # nothing is left behind: the instance and the unpacked files go
+            raise
 
     def _logging_callbacks(self):
         """FMI callbacks keeping this instance's error messages for the exceptions raised here.
@@ -98,7 +104,7 @@ class PlantFunction:
 
     def get(self, names):
         """Real variables by name, at the last state set."""
-        return np.array(self._fmu.getReal([self.vr(n) for n in names]))
+        return np.array(self._call(self._fmu.getReal, [self.vr(n) for n in names]))
 
     def get_refs(self, refs):
         """Real variables by value reference (from :meth:`vr`), at the last state set."""
@@ -111,14 +117,14 @@ class PlantFunction:
 
     def set_refs(self, refs, values):
         """Set real variables by value reference."""
-        self._fmu.setReal(refs, [float(v) for v in values])
+        self._call(self._fmu.setReal, refs, [float(v) for v in values])
 
     def set_state(self, x, *, t=0.0):
         """Set time ``t`` [s] and the continuous states ``x``; outputs read after this belong to them."""
-        self._fmu.setTime(float(t))
+        self._call(self._fmu.setTime, float(t))
         if self.nx:
             self._x[:] = np.asarray(x, dtype=float)
-            self._fmu.setContinuousStates(self._x, self.nx)
+            self._call(self._fmu.setContinuousStates, self._x, self.nx)
 
     def state_derivatives(self):
         """State derivatives at the state, time and inputs last set."""
@@ -133,13 +139,34 @@ class PlantFunction:
         self.set_state(x, t=t)
         return self.state_derivatives()
 
+    def _event_update(self):
+        """fmi2NewDiscreteStates in event mode, then back to continuous time; the next event time or None."""
+        info = self._call(self._fmu.newDiscreteStates)
+        self._call(self._fmu.enterContinuousTimeMode)
+        return float(info[5]) if info[4] else None
+
+    def time_event(self, x, *, t):
+        """Process the time event at ``t`` (a constant-rate deployment starting or stopping: its
+        impulse changes the rates) from the state ``x``; returns the state after it and sets
+        :attr:`next_event`."""
+        self.set_state(x, t=t)
+        self._call(self._fmu.enterEventMode)
+        self.next_event = self._event_update()
+        if self.nx:
+            self._call(self._fmu.getContinuousStates, self._x, self.nx)
+        return np.array(self._x[:])
+
     def close(self):
         """Free the instance and its unpacked files."""
-        if self._fmu is not None:
-            self._fmu.terminate()
-            self._fmu.freeInstance()
-            self._fmu = None
-            shutil.rmtree(self._dir, ignore_errors=True)
+        if self._fmu is not None and self._instantiated:
+            try:
+                self._fmu.terminate()
+            except Exception:  # noqa: BLE001  (an instance in error still has to be freed)
+                pass
+            finally:
+                self._fmu.freeInstance()
+        self._fmu = None
+        shutil.rmtree(self._dir, ignore_errors=True)
 
     def __enter__(self):
         return self

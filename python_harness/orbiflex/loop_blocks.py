@@ -18,6 +18,7 @@ A block reads plant variables ``reads`` (SI) and writes plant inputs
 """
 from __future__ import annotations
 
+import copy
 import difflib
 import math
 from dataclasses import dataclass, field
@@ -202,6 +203,14 @@ class ControllerFmu(Block):
             if not math.isfinite(float(value)):
                 raise SimulationError(f"{self.path}: parameter {name} = {value} is not finite")
         self.fmu = PlantFunction(self.path, parameters=self.parameters)
+        try:
+            return self._connect(plant)
+        except BaseException:
+            self.close()
+            raise
+
+    def _connect(self, plant):
+        """Check the connections against both variable tables and fix the value references."""
         self.name = self.fmu.description.modelName
         variables = self.fmu.variables
         inputs = [n for n, v in variables.items() if v.causality == "input"]
@@ -254,14 +263,16 @@ class ControllerFmu(Block):
     def close(self):
         if self.fmu is not None:
             self.fmu.close()
+            self.fmu = None
 
 
 def as_block(controller, plant, *, sample_time=None):
     """The :class:`Block` for a controller (see the module docstring), bound to the plant."""
     if isinstance(controller, ControllerFmu):
-        if sample_time is not None and controller.sample_time is None:
-            controller.sample_time = sample_time
-        return controller.bind(plant)
+        block = copy.copy(controller)   # bound per run: the caller's object stays as given
+        if sample_time is not None and block.sample_time is None:
+            block.sample_time = sample_time
+        return block.bind(plant)
     if isinstance(controller, LinearController):
         block = _IOSystemBlock(controller.system, plant, controller.input_offset, controller.output_offset)
     elif isinstance(controller, control.InputOutputSystem):
