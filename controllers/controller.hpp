@@ -44,6 +44,14 @@ class Controller : public Component {
   int addOutput(const std::string& name, const std::string& unit, const std::string& description);
   int addState(const std::string& name, const std::string& unit, const std::string& description, double nominal,
                double start);
+  // Adds one variable per axis with add(0), add(1), add(2); returns the first one's index.
+  template <class Add>
+  static int perAxis(Add&& add) {
+    const int first = add(0);
+    add(1);
+    add(2);
+    return first;
+  }
   // Fills dependencies once the table is complete: every output on every
   // input and state, every derivative on the states only.
   void finishTable();

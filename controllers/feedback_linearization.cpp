@@ -15,35 +15,29 @@ const char* kTorque[3] = {"Q_pitch", "Q_roll", "Q_yaw"};
 
 FltController::FltController(std::string name, std::string description, double orbitalRate)
     : Controller(std::move(name), std::move(description), 2 * M_PI / orbitalRate) {
-  // One parameter per axis; returns the index of the pitch one.
-  auto perAxis = [&](const std::string& prefix, const std::string& suffix, const std::string& unit,
-                     const std::string& description, double start) {
-    int first = -1;
-    for (int i = 0; i < 3; ++i) {
-      const int k = addParameter(prefix + kAngle[i] + suffix, unit, description + " " + kAngle[i], start);
-      if (i == 0) first = k;
-    }
-    return first;
+  auto gains = [&](const std::string& prefix, const std::string& suffix, const std::string& unit,
+                   const std::string& description, double start) {
+    return perAxis([&](int i) { return addParameter(prefix + kAngle[i] + suffix, unit, description + " " + kAngle[i], start); });
   };
   // Defaults: the first gain set of §5.2, K_p = 36e4 n^2, K_v = 1.2e3 n (critically damped, Eq. 5.5).
-  kp_ = perAxis("kp.", "", "1/s2", "Position gain K_p (Eq. 5.8b) of", 36e4 * orbitalRate * orbitalRate);
-  kv_ = perAxis("kv.", "", "1/s", "Velocity gain K_v (Eq. 5.8b) of", 1.2e3 * orbitalRate);
-  initial_ = perAxis("desired.", "", "rad", "Desired attitude before the maneuver:", 0.0);
-  final_ = perAxis("desired.", "_final", "rad", "Desired attitude after the maneuver:", 0.0);
+  kp_ = gains("kp.", "", "1/s2", "Position gain K_p (Eq. 5.8b) of", 36e4 * orbitalRate * orbitalRate);
+  kv_ = gains("kv.", "", "1/s", "Velocity gain K_v (Eq. 5.8b) of", 1.2e3 * orbitalRate);
+  initial_ = gains("desired.", "", "rad", "Desired attitude before the maneuver:", 0.0);
+  final_ = gains("desired.", "_final", "rad", "Desired attitude after the maneuver:", 0.0);
   start_ = addParameter("desired.start_time", "s", "Start of the sine-ramp maneuver of the desired attitude (Eq. 4.4)", 0.0);
   duration_ = addParameter("desired.duration", "s", "Duration of the maneuver", 600.0);
   switchOn_ = addParameter("switch_on_time", "s", "Time from which the controller acts (zero torque before)", 0.0);
-  for (int i = 0; i < 3; ++i) {
-    const int k = addOutput(kTorque[i], "N.m", std::string("Generalized control torque on ") + kAngle[i] + " (Eq. 5.8a)");
-    if (i == 0) torque_ = k;
-  }
+  torque_ = perAxis([&](int i) {
+    return addOutput(kTorque[i], "N.m", std::string("Generalized control torque on ") + kAngle[i] + " (Eq. 5.8a)");
+  });
   parametersChanged();
 }
 
 void FltController::addAttitudeInputs() {
-  attitude_ = addInput(kAngle[0], "rad", std::string("Measured ") + kAngle[0]);
-  for (int i = 1; i < 3; ++i) addInput(kAngle[i], "rad", std::string("Measured ") + kAngle[i]);
-  for (int i = 0; i < 3; ++i) addInput(std::string(kAngle[i]) + "_rate", "rad/s", std::string("Measured ") + kAngle[i] + " rate");
+  attitude_ = perAxis([&](int i) { return addInput(kAngle[i], "rad", std::string("Measured ") + kAngle[i]); });
+  perAxis([&](int i) {
+    return addInput(std::string(kAngle[i]) + "_rate", "rad/s", std::string("Measured ") + kAngle[i] + " rate");
+  });
 }
 
 Vector3d FltController::measuredAttitude() const { return Vector3d(u_[attitude_], u_[attitude_ + 1], u_[attitude_ + 2]); }

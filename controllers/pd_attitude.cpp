@@ -12,34 +12,27 @@ const char* kAngleAbout[3] = {"pitch", "yaw", "roll"};  // the angle about body 
 
 PdAttitude::PdAttitude(const Eigen::Vector3d& inertia, double bandwidth, double torqueMax, double stopTime)
     : Controller("pd", "PD attitude control on body-frame torques with saturation", stopTime) {
-  for (int i = 0; i < 3; ++i) {
-    const int k = addParameter(std::string("kp.") + kAxis[i], "N.m/rad", std::string("Attitude gain about body ") + kAxis[i],
-                               inertia(i) * bandwidth * bandwidth);
-    if (i == 0) kp_ = k;
-  }
-  for (int i = 0; i < 3; ++i) {
-    const int k = addParameter(std::string("kd.") + kAxis[i], "N.m.s/rad", std::string("Rate gain about body ") + kAxis[i],
-                               1.4 * inertia(i) * bandwidth);
-    if (i == 0) kd_ = k;
-  }
-  for (int i = 0; i < 3; ++i) {
-    const int k = addParameter(std::string("desired.") + kAngleAbout[i], "rad", std::string("Desired ") + kAngleAbout[i], 0.0);
-    if (i == 0) desired_ = k;
-  }
+  const std::string body = "about body ";
+  kp_ = perAxis([&](int i) {
+    return addParameter(std::string("kp.") + kAxis[i], "N.m/rad", "Attitude gain " + body + kAxis[i],
+                        inertia(i) * bandwidth * bandwidth);
+  });
+  kd_ = perAxis([&](int i) {
+    return addParameter(std::string("kd.") + kAxis[i], "N.m.s/rad", "Rate gain " + body + kAxis[i],
+                        1.4 * inertia(i) * bandwidth);
+  });
+  desired_ = perAxis([&](int i) {
+    return addParameter(std::string("desired.") + kAngleAbout[i], "rad", std::string("Desired ") + kAngleAbout[i], 0.0);
+  });
   torqueMax_ = addParameter("torque_max", "N.m", "Saturation of each torque component", torqueMax);
-  for (int i = 0; i < 3; ++i) {
-    const int k = addInput(kAngleAbout[i], "rad", std::string("Measured ") + kAngleAbout[i]);
-    if (i == 0) angle_ = k;
-  }
-  for (int i = 0; i < 3; ++i) {
-    const int k = addInput(std::string("angular_velocity.") + kAxis[i], "rad/s",
-                           std::string("Measured librational angular velocity about body ") + kAxis[i]);
-    if (i == 0) rate_ = k;
-  }
-  for (int i = 0; i < 3; ++i) {
-    const int k = addOutput(std::string("torque_") + kAxis[i], "N.m", std::string("Control torque about body ") + kAxis[i]);
-    if (i == 0) torque_ = k;
-  }
+  angle_ = perAxis([&](int i) { return addInput(kAngleAbout[i], "rad", std::string("Measured ") + kAngleAbout[i]); });
+  rate_ = perAxis([&](int i) {
+    return addInput(std::string("angular_velocity.") + kAxis[i], "rad/s",
+                    "Measured librational angular velocity " + body + kAxis[i]);
+  });
+  torque_ = perAxis([&](int i) {
+    return addOutput(std::string("torque_") + kAxis[i], "N.m", "Control torque " + body + kAxis[i]);
+  });
   finishTable();
 }
 

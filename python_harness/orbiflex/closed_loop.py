@@ -124,7 +124,7 @@ def simulate_closed_loop(fmu_path, controller, *, t_end, method="LSODA", rtol=1e
         raise SimulationError(f"sample_time must be a finite time > 0 (got {sample_time!r})")
     controllers = list(controller) if isinstance(controller, (list, tuple)) else [controller]
     with PlantFunction(fmu_path, parameters=parameters) as plant, contextlib.ExitStack() as stack:
-        input_names = _input_names(plant)
+        input_names = plant.input_names
         for name in record:
             plant.vr(name)  # raises SimulationError naming an unknown output
         x_start = plant.x0.copy() if x0 is None else np.asarray(x0, dtype=float).copy()
@@ -205,7 +205,7 @@ class _Loop:
     def rhs(self, t, z, held):
         u, values = self.inputs(t, z, held)
         self.plant.set_refs(self._input_refs, [u[n] for n in self.input_names])
-        self.plant.set_state(z[:self.nx], t=t)
+        self.plant.set_state(z[:self.nx], t=t)   # again: a callable controller may have probed other states
         dz = [self.plant.state_derivatives()]
         for block in self.blocks:
             if block.nx and block.sample_time is None:
@@ -316,14 +316,9 @@ def _checked_inputs(values, input_names, t):
     return checked
 
 
-def _input_names(plant):
-    """Names of the plant's real inputs, in model-description order."""
-    return [name for name, v in plant.variables.items() if v.causality == "input"]
-
-
 def _zero_inputs(plant):
     """Every plant input at zero."""
-    return dict.fromkeys(_input_names(plant), 0.0)
+    return dict.fromkeys(plant.input_names, 0.0)
 
 
 def _state_nominals(plant):

@@ -30,7 +30,8 @@ from .fmu import PlantFunction
 from .loop_blocks import LinearController
 
 __all__ = ["flt_controller", "gains_from_orbit_units", "linearize_fd", "lqr_controller", "pd_controller",
-           "qolc_controller", "state_feedback", "lqr_design", "place_design", "ATTITUDE_INPUTS"]
+           "qolc_controller", "state_feedback", "lqr_design", "bryson_lqr_design", "place_design",
+           "ATTITUDE_INPUTS"]
 
 #: The generalized torques on pitch, roll and yaw (N m), in that order.
 ATTITUDE_INPUTS = ("Q_pitch", "Q_roll", "Q_yaw")
@@ -334,6 +335,19 @@ def lqr_design(linearization, Q, R):
     """LQR state feedback on a linearization (``control.lqr``), as :func:`state_feedback`."""
     K, _, _ = control.lqr(linearization, Q, R)
     return state_feedback(linearization, K, name="lqr")
+
+
+def bryson_lqr_design(linearization, *, angle_deg, rate_deg_s, torque):
+    """LQR by Bryson's rule on the attitude: weights 1/max^2 on pitch, roll, yaw [deg], their rates
+    [deg/s] and every input [N m]; the modal coordinates unweighted. As :func:`lqr_design`."""
+    for name, value in (("angle_deg", angle_deg), ("rate_deg_s", rate_deg_s), ("torque", torque)):
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"LQR weight {name} must be finite and > 0 (got {value!r})")
+    states = [label.replace("__", ".") for label in linearization.state_labels]
+    weights = np.zeros(len(states))
+    weights[[states.index(a) for a in _ANGLES]] = math.radians(angle_deg) ** -2
+    weights[[states.index(a + "_rate") for a in _ANGLES]] = math.radians(rate_deg_s) ** -2
+    return lqr_design(linearization, np.diag(weights), np.eye(linearization.ninputs) / torque**2)
 
 
 def place_design(linearization, poles):

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from .closed_loop import simulate_closed_loop
-from .control_designs import ATTITUDE_INPUTS, lqr_design
+from .control_designs import ATTITUDE_INPUTS, bryson_lqr_design
 from .controller_fmus import CONTROLLER_KINDS, build_controller_fmu, flt_gains
 from .errors import SimulationError
 from .fmu import PlantFunction
@@ -106,7 +106,7 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
     parameters = dict(parameters or {})
     with PlantFunction(plant, parameters=parameters) as p:
         period = float(p.get(["orbit.period"])[0])
-        outputs = [n for n, v in p.variables.items() if v.causality == "output"]
+        outputs = p.output_names
     n = 2 * math.pi / period
     tips = [name for name in outputs if name.endswith(TIP_SUFFIXES)]
     pointing = POINTING_OUTPUT in outputs
@@ -120,7 +120,8 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
         fmu_parameters, description = _fmu_parameters(kind, n, gains, switch_on_time)
         options = {}
         if kind == "pd":
-            options = {"bandwidth": bandwidth, **({"torque_max": torque_max} if torque_max is not None else {})}
+            options = {"bandwidth": bandwidth, "plant_fmu": plant,
+                       **({"torque_max": torque_max} if torque_max is not None else {})}
         path = build_controller_fmu(config, kind, out / f"{config.stem}_{kind}.fmu", parameters=fmu_parameters,
                                     **options)
         controller = ControllerFmu(path)
@@ -166,17 +167,14 @@ def _lqr(plant, parameters, weights, gains):
     if gains:
         raise SimulationError("lqr takes weights (--lqr-weights), not gains")
     angle, rate, torque = (float(w) for w in weights)
-    if not all(math.isfinite(w) and w > 0 for w in (angle, rate, torque)):
-        raise SimulationError(f"LQR weights must be finite and > 0 (got {weights!r})")
     try:
         linear, where = linearize(plant, at="equilibrium", parameters=parameters), "the equilibrium"
     except SimulationError:   # e.g. no equilibrium near the design orientation
         linear, where = linearize(plant, parameters=parameters), "the initial state"
-    states = [s.replace("__", ".") for s in linear.state_labels]
-    q = np.zeros(len(states))
-    q[[states.index(a) for a in ATTITUDE_NAMES]] = math.radians(angle) ** -2
-    q[[states.index(a + "_rate") for a in ATTITUDE_NAMES]] = math.radians(rate) ** -2
-    controller = lqr_design(linear, np.diag(q), np.eye(linear.ninputs) / torque**2)
+    try:
+        controller = bryson_lqr_design(linear, angle_deg=angle, rate_deg_s=rate, torque=torque)
+    except ValueError as error:
+        raise SimulationError(str(error)) from None
     slowest = np.max(controller.closed_loop_poles.real)
     return controller, (f"LQR on the exact linearization about {where} (Bryson: {angle:g} deg, {rate:g} deg/s, "
                         f"{torque:g} N m; slowest closed-loop pole {slowest:.3g} 1/s)")

@@ -80,7 +80,7 @@ def flt_gains(orbital_rate, *, kp_bar=None, kv_bar=None, kp=None, kv=None):
 
 
 def controller_resources(config_path, kind, *, parameters=None, inertia=None, bandwidth=None,
-                         torque_max=PD_TORQUE_MAX):
+                         torque_max=PD_TORQUE_MAX, plant_fmu=None):
     """The ``resources/controller.json`` of a controller FMU for a spacecraft.
 
     Parameters
@@ -100,6 +100,8 @@ def controller_resources(config_path, kind, *, parameters=None, inertia=None, ba
         :data:`PD_BANDWIDTH_ORBIT_RATES` orbital rates.
     torque_max : float, optional
         PD only: torque saturation [N m].
+    plant_fmu : path-like, optional
+        PD only: the spacecraft's FMU, if already built, for its inertia (else one is built).
     """
     if kind not in CONTROLLER_KINDS:
         raise BuildError(f"controller kind must be one of {', '.join(CONTROLLER_KINDS)} (got {kind!r})")
@@ -108,7 +110,7 @@ def controller_resources(config_path, kind, *, parameters=None, inertia=None, ba
     resources = {"type": CONTROLLER_KINDS[kind], "orbital_rate": n, "parameters": dict(parameters or {})}
     if CONTROLLER_KINDS[kind] == "pd":
         if inertia is None:
-            inertia = system_inertia(config_path)
+            inertia = system_inertia(config_path, plant_fmu)
         resources.update(inertia=[float(i) for i in inertia],
                          bandwidth=float(bandwidth if bandwidth is not None else PD_BANDWIDTH_ORBIT_RATES * n),
                          torque_max=float(torque_max))
@@ -118,10 +120,11 @@ def controller_resources(config_path, kind, *, parameters=None, inertia=None, ba
     return resources
 
 
-def system_inertia(config_path):
-    """Principal moments (xx, yy, zz) [kg m^2] of the spacecraft at its initial state, from its FMU."""
+def system_inertia(config_path, plant_fmu=None):
+    """Principal moments (xx, yy, zz) [kg m^2] of the spacecraft at its initial state, from its FMU
+    (``plant_fmu``, or one built from ``config_path`` for the purpose)."""
     with tempfile.TemporaryDirectory() as tmp:
-        fmu = build_fmu(config_path, Path(tmp) / "plant.fmu")
+        fmu = plant_fmu if plant_fmu is not None else build_fmu(config_path, Path(tmp) / "plant.fmu")
         with PlantFunction(fmu) as plant:
             plant.derivatives(plant.x0)
             return plant.get(["system_inertia.xx", "system_inertia.yy", "system_inertia.zz"])

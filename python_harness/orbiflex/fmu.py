@@ -35,6 +35,8 @@ class PlantFunction:
         self.description = read_model_description(str(self.path))
         self._dir = extract(str(self.path), unzipdir=tempfile.mkdtemp(prefix="orbiflex-"))
         self.variables = {v.name: v for v in self.description.modelVariables}
+        self.input_names = [name for name, v in self.variables.items() if v.causality == "input"]
+        self.output_names = [name for name, v in self.variables.items() if v.causality == "output"]
         self.state_names = [d.variable.derivative.name for d in self.description.derivatives]
         self.nx = len(self.state_names)
         self._fmu = None

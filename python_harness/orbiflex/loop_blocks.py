@@ -212,9 +212,7 @@ class ControllerFmu(Block):
     def _connect(self, plant):
         """Check the connections against both variable tables and fix the value references."""
         self.name = self.fmu.description.modelName
-        variables = self.fmu.variables
-        inputs = [n for n, v in variables.items() if v.causality == "input"]
-        outputs = [n for n, v in variables.items() if v.causality == "output"]
+        inputs, outputs = self.fmu.input_names, self.fmu.output_names
         for name in self.connections:
             if name not in inputs:
                 raise SimulationError(f"connection: {self.name} has no input {name!r}{_suggest(name, inputs)}")
@@ -223,7 +221,7 @@ class ControllerFmu(Block):
             if source not in plant.variables:
                 raise SimulationError(f"connection: {self.name}.{n} reads plant variable {source!r}, which "
                                       f"{plant.path.name} does not have{_suggest(source, plant.variables)}")
-        plant_inputs = [n for n, v in plant.variables.items() if v.causality == "input"]
+        plant_inputs = plant.input_names
         if self.output_map is None:
             self.output_map = {n: n for n in outputs if n in plant_inputs}
             if not self.output_map:
@@ -286,7 +284,7 @@ def as_block(controller, plant, *, sample_time=None):
         if name not in plant.variables:
             raise SimulationError(f"{block.name} reads {name!r}, which {plant.path.name} does not have"
                                   f"{_suggest(name, plant.variables)}")
-    plant_inputs = [n for n, v in plant.variables.items() if v.causality == "input"]
+    plant_inputs = plant.input_names
     for name in block.writes:
         if name not in plant_inputs:
             raise SimulationError(f"{block.name} drives {name!r}, which is not an input of {plant.path.name} "

@@ -88,7 +88,7 @@ from scipy.integrate import simpson
 from .build import build_fmu
 from .closed_loop import simulate_closed_loop
 from .config import read_config_data
-from .control_designs import ATTITUDE_INPUTS, flt_controller, gains_from_orbit_units, lqr_design
+from .control_designs import ATTITUDE_INPUTS, bryson_lqr_design, flt_controller, gains_from_orbit_units
 from .errors import ConfigError, OrbiflexError, SimulationError
 from .linearization import linearize
 from .plots import ATTITUDE_NAMES, TIP_SUFFIXES
@@ -520,12 +520,8 @@ def controller_from_spec(settings, *, fmu_path, parameters, orbital_rate):
         return flt_controller(kp=kp, kv=kv)
     nx = len(continuous_state_names(load_model_description(fmu_path)))
     model = linearize(fmu_path, np.zeros(nx), parameters=parameters)   # exact: directional derivatives
-    states = [label.replace("__", ".") for label in model.state_labels]
-    weights = np.zeros(nx)   # Bryson's rule on the attitude; the modal coordinates unweighted
-    weights[[states.index(a) for a in ATTITUDE_NAMES]] = math.radians(settings["angle_deg"]) ** -2
-    weights[[states.index(a + "_rate") for a in ATTITUDE_NAMES]] = math.radians(settings["rate_deg_s"]) ** -2
-    R = np.eye(len(model.input_labels)) * settings["torque"] ** -2
-    return lqr_design(model, np.diag(weights), R)
+    return bryson_lqr_design(model, angle_deg=settings["angle_deg"], rate_deg_s=settings["rate_deg_s"],
+                             torque=settings["torque"])
 
 
 def metric_columns(*, tips, pointing, torques=ATTITUDE_INPUTS):

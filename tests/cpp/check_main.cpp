@@ -162,36 +162,54 @@ void nodePositions(const Model& model, const OrbitAD& orb, const VecS<S>& q, con
   }
 }
 
-// L = T - U (Eqs. 2.33, 2.38, 2.40) at (q, q_dot, t), summed over the nodes.
+// The material points (of body `only`, or all) at (q, q_dot, t): positions r
+// in F_c relative to the system centre of mass (Eq. 2.11) or to O_c, and their
+// inertial velocities omega x r + r_dot (Eqs. 2.30a, 2.33).
 template <class S>
-S lagrangian(const Model& model, const OrbitAD& orb, const VecS<S>& q, const VecS<S>& qd, const S& t) {
+struct NodeMotion {
+  std::vector<Vec3<S>> r, v;
+  std::vector<double> m;
+};
+
+template <class S>
+NodeMotion<S> nodeMotion(const Model& model, const OrbitAD& orb, const VecS<S>& q, const VecS<S>& qd, const S& t,
+                         bool fromCentreOfMass, int only = -1) {
   using D = Dual<S>;
   const int n = model.coordinateCount();
   VecS<D> qD(n);
   for (int i = 0; i < n; ++i) qD(i) = D(q(i), qd(i));
   std::vector<Vec3<D>> p;
-  std::vector<double> m;
-  nodePositions<D>(model, orb, qD, D(t, S(1.0)), p, m);
-  const S theta = orb.theta(t);
-  const S thetaDot = orb.thetaDot(theta);
-  const Mat3<S> E = eulerRateMatrix(q(1), q(2));
-  Vec3<S> beta(qd(0) + thetaDot, qd(1), qd(2));
-  const Vec3<S> omega = E * beta;
+  NodeMotion<S> nodes;
+  nodePositions<D>(model, orb, qD, D(t, S(1.0)), p, nodes.m, only);
   Vec3<D> c = Vec3<D>::Zero();
-  for (std::size_t i = 0; i < p.size(); ++i) c += p[i] * D(m[i]);
-  c /= D(model.totalMass());
-  const Vec3<S> l = localVertical(q(0), q(1), q(2));
-  S T(0.0), Ug(0.0);
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  if (fromCentreOfMass) {
+    for (std::size_t i = 0; i < p.size(); ++i) c += p[i] * D(nodes.m[i]);
+    c /= D(model.totalMass());
+  }
+  const Vec3<S> omega = eulerRateMatrix(q(1), q(2)) * Vec3<S>(qd(0) + orb.thetaDot(orb.theta(t)), qd(1), qd(2));
+  for (const Vec3<D>& pi : p) {
     Vec3<S> r, rd;
     for (int a = 0; a < 3; ++a) {
-      r(a) = p[i](a).v - c(a).v;
-      rd(a) = p[i](a).d - c(a).d;
+      r(a) = pi(a).v - c(a).v;
+      rd(a) = pi(a).d - c(a).d;
     }
-    const Vec3<S> v = omega.cross(r) + rd;
-    T += 0.5 * m[i] * v.dot(v);
-    const S lr = l.dot(r);
-    Ug += 0.5 * m[i] * (r.dot(r) - 3.0 * lr * lr);
+    nodes.r.push_back(r);
+    nodes.v.push_back(omega.cross(r) + rd);
+  }
+  return nodes;
+}
+
+// L = T - U (Eqs. 2.33, 2.38, 2.40) at (q, q_dot, t), summed over the nodes.
+template <class S>
+S lagrangian(const Model& model, const OrbitAD& orb, const VecS<S>& q, const VecS<S>& qd, const S& t) {
+  const NodeMotion<S> nodes = nodeMotion(model, orb, q, qd, t, true);
+  const S theta = orb.theta(t);
+  const Vec3<S> l = localVertical(q(0), q(1), q(2));
+  S T(0.0), Ug(0.0);
+  for (std::size_t i = 0; i < nodes.m.size(); ++i) {
+    T += 0.5 * nodes.m[i] * nodes.v[i].dot(nodes.v[i]);
+    const S lr = l.dot(nodes.r[i]);
+    Ug += 0.5 * nodes.m[i] * (nodes.r[i].dot(nodes.r[i]) - 3.0 * lr * lr);
   }
   std::vector<Mat3<S>> C;
   std::vector<Vec3<S>> o;
@@ -211,24 +229,9 @@ S lagrangian(const Model& model, const OrbitAD& orb, const VecS<S>& q, const Vec
 // Kinetic energy of body k alone, velocities relative to O_c (deployment_model: thesis_appendage).
 template <class S>
 S bodyKinetic(const Model& model, const OrbitAD& orb, const VecS<S>& q, const VecS<S>& qd, const S& t, int k) {
-  using D = Dual<S>;
-  const int n = model.coordinateCount();
-  VecS<D> qD(n);
-  for (int i = 0; i < n; ++i) qD(i) = D(q(i), qd(i));
-  std::vector<Vec3<D>> p;
-  std::vector<double> m;
-  nodePositions<D>(model, orb, qD, D(t, S(1.0)), p, m, k);
-  const Vec3<S> omega = eulerRateMatrix(q(1), q(2)) * Vec3<S>(qd(0) + orb.thetaDot(orb.theta(t)), qd(1), qd(2));
+  const NodeMotion<S> nodes = nodeMotion(model, orb, q, qd, t, false, k);
   S T(0.0);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    Vec3<S> r, rd;
-    for (int a = 0; a < 3; ++a) {
-      r(a) = p[i](a).v;
-      rd(a) = p[i](a).d;
-    }
-    const Vec3<S> v = omega.cross(r) + rd;
-    T += 0.5 * m[i] * v.dot(v);
-  }
+  for (std::size_t i = 0; i < nodes.m.size(); ++i) T += 0.5 * nodes.m[i] * nodes.v[i].dot(nodes.v[i]);
   return T;
 }
 
