@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from orbiflex import build
+from orbiflex.fmu import build
 from orbiflex.config import load_config, write_normalized_json
 from orbiflex.fmu import PlantFunction
 

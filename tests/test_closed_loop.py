@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 import yaml
 
-from orbiflex.closed_loop import reduced_dynamics, simulate_closed_loop
-from orbiflex.control_designs import (flt_controller, gains_from_orbit_units, linearize_fd,
+from orbiflex.control.closed_loop import reduced_dynamics, simulate_closed_loop
+from orbiflex.control.designs import (flt_controller, gains_from_orbit_units, linearize_fd,
                                       lqr_controller)
 from orbiflex.errors import SimulationError
 from orbiflex.fmu import PlantFunction

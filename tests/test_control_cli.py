@@ -10,7 +10,7 @@ import yaml
 from scipy.optimize import brentq
 
 from orbiflex.cli import main
-from orbiflex.control_run import run_control
+from orbiflex.control.run import run_control
 from orbiflex.errors import OrbiflexError
 from physics import CONFIGS
 
@@ -95,9 +95,9 @@ def test_lqr_from_the_command_line_holds_the_unstable_fel(capsys):
 
 def test_a_loop_file_of_controller_fmus_gives_the_built_in_run(tmp_path, capsys):
     """The flt FMU wired by a loop file (names spelled out) runs the same loop as --controller qclc."""
-    from orbiflex.controller_fmus import build_controller_fmu, flt_gains
+    from orbiflex.fmu.controllers import build_controller_fmu, flt_gains
     from orbiflex.errors import ConfigError
-    from orbiflex.loop_blocks import load_loop
+    from orbiflex.control.loop_blocks import load_loop
 
     build_controller_fmu(INSAT, "flt", tmp_path / "flt.fmu")
     n = 2 * math.pi / 86164.1

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 from fmpy.validation import validate_fmu
 
-from orbiflex.closed_loop import simulate_closed_loop
-from orbiflex.control_designs import flt_controller, gains_from_orbit_units, pd_controller, qolc_controller
-from orbiflex.controller_fmus import build_controller_fmu, flt_gains
+from orbiflex.control.closed_loop import simulate_closed_loop
+from orbiflex.control.designs import flt_controller, gains_from_orbit_units, pd_controller, qolc_controller
+from orbiflex.fmu.controllers import build_controller_fmu, flt_gains
 from orbiflex.errors import BuildError, SimulationError
-from orbiflex.loop_blocks import ControllerFmu, LinearController
+from orbiflex.control.loop_blocks import ControllerFmu, LinearController
 from physics import CONFIGS, fmu_for
 
 ANGLES = ("pitch", "roll", "yaw")
@@ -243,7 +243,7 @@ def test_the_loop_processes_the_plant_time_events(tmp_path):
     """configs/sfu.yaml deploys at a constant rate over [0, 600] s: the stop is a time event whose
     impulse changes the rates. With no torque the closed loop must follow fmpy's own event-handling
     CVode run."""
-    from orbiflex.simulate import simulate
+    from orbiflex.simulation import simulate
 
     sfu = fmu_for(CONFIGS / "sfu.yaml", tmp_path)
     t_end = 700.0
@@ -262,7 +262,7 @@ def test_the_loop_processes_the_plant_time_events(tmp_path):
 def test_every_block_is_sampled_once_per_instant():
     """Two discrete counters at dt = 0.1 s and 0.3 s over 1 s: 10 and 4 updates (t = 0 included),
     although 3 x 0.1 is not 0.3 in floating point."""
-    from orbiflex.closed_loop import _merged_instants
+    from orbiflex.control.closed_loop import _merged_instants
 
     instants = _merged_instants([k * 0.1 for k in range(1, 10)] + [k * 0.3 for k in range(1, 4)], 1.0)
     assert len(instants) == 9 + 0  # 0.3, 0.6, 0.9 merge with 3 x 0.1, 6 x 0.1, 9 x 0.1

@@ -1,7 +1,7 @@
 """The Python harness: simulate, CSV, plots, info and the ``orbiflex`` command line.
 
 One FMU (a rigid hub with one beam boom, built from a YAML written here) is
-built per session with :func:`orbiflex.build.build_fmu`; with
+built per session with :func:`orbiflex.fmu.build_fmu`; with
 ``ORBIFLEX_CORE_DIR`` set the already compiled core is reused, otherwise the
 core is compiled into ``build/core`` first (about a minute).
 """
@@ -18,17 +18,10 @@ import pytest
 
 from orbiflex.cli import main
 from orbiflex.errors import OrbiflexError, SimulationError
-from orbiflex.info import describe
-from orbiflex.plots import plot_response
-from orbiflex.simulate import (
-    continuous_state_names,
-    load_model_description,
-    output_names,
-    parse_assignments,
-    result_to_csv,
-    simulate,
-    variable_units,
-)
+from orbiflex.fmu.info import describe
+from orbiflex.simulation.plots import plot_response
+from orbiflex.fmu.model_description import continuous_state_names, load_model_description, output_names, variable_units
+from orbiflex.simulation import parse_assignments, result_to_csv, simulate
 
 REPO = Path(__file__).resolve().parent.parent
 PERIOD = 5400.0  # s
@@ -66,7 +59,7 @@ bodies:
 @pytest.fixture(scope="session")
 def fmu(tmp_path_factory):
     """The hub + beam FMU, built once per session."""
-    from orbiflex.build import build_fmu
+    from orbiflex.fmu import build_fmu
 
     directory = tmp_path_factory.mktemp("harness")
     config = directory / "hub_beam.yaml"
@@ -346,7 +339,7 @@ def test_cli_equilibrium_prints_the_trim(fmu, monkeypatch, capsys):
         return {"attitude_deg": [0.74, -0.01, 0.0], "modal": {"boom.P1": -1.5e-3, "boom.Q1": 2e-6},
                 "residual": 3e-12}
 
-    monkeypatch.setitem(sys.modules, "orbiflex.equilibrium",
+    monkeypatch.setitem(sys.modules, "orbiflex.control.equilibrium",
                         types.SimpleNamespace(find_equilibrium=find_equilibrium))
     assert main(["equilibrium", str(fmu)]) == 0
     out = capsys.readouterr().out

@@ -10,8 +10,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import orbiflex
-from orbiflex.closed_loop import simulate_closed_loop
-from orbiflex.control_designs import linearize_fd, lqr_design, place_design, state_feedback
+from orbiflex.control.closed_loop import simulate_closed_loop
+from orbiflex.control.designs import linearize_fd, lqr_design, place_design, state_feedback
 from orbiflex.errors import SimulationError
 from orbiflex.fmu import PlantFunction
 from physics import CONFIGS, fmu_for

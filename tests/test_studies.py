@@ -9,12 +9,15 @@ import math
 import numpy as np
 import pytest
 
-from orbiflex import studies
+from orbiflex.studies import common as studies
 from orbiflex.cli import main
 from orbiflex.config import load_config
-from orbiflex.simulate import load_model_description, output_names, simulate
-from orbiflex.studies import (MICROGRAVITY_CASES, SLEW_CASES, STUDIES, TABLE_4_4, Comparison, StudyError,
-                              StudyReport, load_config_dict, run_study, slew_variant, write_variant)
+from orbiflex.fmu.model_description import load_model_description, output_names
+from orbiflex.simulation import simulate
+from orbiflex.studies import STUDIES, StudyError, run_study
+from orbiflex.studies.common import Comparison, StudyReport, load_config_dict, write_variant
+from orbiflex.studies.mss_slew import SLEW_CASES, TABLE_4_4, slew_variant
+from orbiflex.studies.pmc_microgravity import MICROGRAVITY_CASES, microgravity_variant
 
 SLEW_AXIS_INDEX = {"out-of-plane": 1, "in-plane": 2}  # normalized slew axis: the lower link's own Y / Z
 LINK_FREQUENCY = 0.03  # Hz, Table 4-3
@@ -136,7 +139,7 @@ def test_pmc_variants_are_valid_configurations_with_the_intended_changes(tmp_pat
     expected_initial = {"boom_lv": ("power_boom", "P1"), "boom_lh": ("power_boom", "Q1"),
                         "stinger_lv": ("stinger", "P1"), "stinger_on": ("stinger", "Q1")}
     for case in MICROGRAVITY_CASES:
-        cfg = load_config(write_variant(studies.microgravity_variant(base, case=case), case=case.slug,
+        cfg = load_config(write_variant(microgravity_variant(base, case=case), case=case.slug,
                                         path=tmp_path / f"{case.slug}.yaml"))
         disturbed = {(entry["name"], key): value for entry in cfg["bodies"] for key, value in entry["initial"].items()}
         assert disturbed == ({expected_initial[case.slug]: 0.01} if case.slug in expected_initial else {})

@@ -1,4 +1,4 @@
-"""The chapter-5 control studies (orbiflex.study_control): the FLT's desired trajectory and switch-on
+"""The chapter-5 control studies (orbiflex.studies.insat2_flt, orbiflex.studies.mss_control): the FLT's desired trajectory and switch-on
 time, the rigid-appendage variant, the MSS half-way controller against §5.5 and Table 5-3, and each
 study end to end on a reduced horizon.
 
@@ -13,13 +13,16 @@ import numpy as np
 import pytest
 import yaml
 
-from orbiflex import study_control
-from orbiflex.build import build_fmu
-from orbiflex.closed_loop import simulate_closed_loop
-from orbiflex.control_designs import flt_controller, gains_from_orbit_units, qolc_controller
+from orbiflex.studies import mss_control
+from orbiflex.fmu import build_fmu
+from orbiflex.control.closed_loop import simulate_closed_loop
+from orbiflex.control.designs import flt_controller, gains_from_orbit_units, qolc_controller
 from orbiflex.fmu import PlantFunction
-from orbiflex.studies import MSS_CONFIG, STUDIES, find_body, load_config_dict, run_study, slew_variant, write_variant
-from orbiflex.study_control import (INSAT2_CONFIG, MSS_CONTROL_CASES, MSS_GAINS, TABLE_5_3, rigid_appendages)
+from orbiflex.studies import STUDIES, run_study
+from orbiflex.studies.common import MSS_CONFIG, find_body, load_config_dict, write_variant
+from orbiflex.studies.insat2_flt import INSAT2_CONFIG, rigid_appendages
+from orbiflex.studies.mss_control import MSS_CONTROL_CASES, MSS_GAINS, TABLE_5_3
+from orbiflex.studies.mss_slew import slew_variant
 from physics import CONFIGS, fmu_for
 
 ANGLES = ("pitch", "roll", "yaw")
@@ -303,4 +306,4 @@ def test_mss_control_study_end_to_end_on_a_tenth_of_an_orbit(tmp_path):
         assert rows[(case.label, "mean S_tot at 0.1 orbit [cm]")].thesis is None   # not Table 5-3's 0.25 orbit
     assert len(report.figures) == len(MSS_CONTROL_CASES)
     assert "mss-control" in STUDIES and "insat2-flt" in STUDIES
-    assert study_control.mss_control is STUDIES["mss-control"]
+    assert mss_control.mss_control is STUDIES["mss-control"]

@@ -1,4 +1,4 @@
-"""The SFU deployment/retrieval study (orbiflex.study_sfu): Table 4-6, the thesis's quoted numbers,
+"""The SFU deployment/retrieval study (orbiflex.studies.sfu_deploy): Table 4-6, the thesis's quoted numbers,
 the OOP rotation, the variant configurations, the stability criterion and one short real run.
 
 The study itself runs for many minutes and is not run here (``orbiflex study sfu-deploy``)."""
@@ -9,12 +9,14 @@ import math
 import numpy as np
 import pytest
 
-from orbiflex import study_sfu
+from orbiflex.studies import sfu_deploy as study_sfu
 from orbiflex.config import load_config
 from orbiflex.errors import ConfigError, SimulationError
-from orbiflex.simulate import load_model_description, output_names, simulate
-from orbiflex.studies import STUDIES, StudyError, load_config_dict, run_study, write_variant
-from orbiflex.study_sfu import (LENGTH_OUTPUT, OOP_ROTATION_DEG, PEDALS, SFU_CONFIG, TABLE_4_6, THESIS_QUOTES,
+from orbiflex.fmu.model_description import load_model_description, output_names
+from orbiflex.simulation import simulate
+from orbiflex.studies import STUDIES, StudyError, run_study
+from orbiflex.studies.common import load_config_dict, write_variant
+from orbiflex.studies.sfu_deploy import (LENGTH_OUTPUT, OOP_ROTATION_DEG, PEDALS, SFU_CONFIG, TABLE_4_6, THESIS_QUOTES,
                                 CaseRun, SfuCase, SfuReport, StabilityRow, rotated_unit, sfu_variant)
 
 STOWED, DEPLOYED = 3.0, 9.7  # m, Table 4-5
@@ -221,7 +223,7 @@ def test_in_plane_deployment_excites_pitch_only_and_lengthens_the_pedals(tmp_pat
     reason = _deploy_unsupported()
     if reason:
         pytest.skip(reason)
-    from orbiflex.build import build_fmu
+    from orbiflex.fmu import build_fmu
 
     case = TABLE_4_6[0]
     config = write_variant(sfu_variant(load_config_dict(SFU_CONFIG), case=case), case=case.slug,
@@ -260,7 +262,7 @@ def test_oop_main_body_option_rolls_or_keeps_the_main_body_inertia():
 
 
 def _oop_pitch_deg(tmp_path, case, **variant):
-    from orbiflex.build import build_fmu
+    from orbiflex.fmu import build_fmu
 
     config = write_variant(sfu_variant(load_config_dict(SFU_CONFIG), case=case, **variant), case=case.slug,
                            path=tmp_path / f"{case.slug}.yaml")

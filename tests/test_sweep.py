@@ -13,8 +13,8 @@ from scipy.integrate import simpson
 from scipy.optimize import brentq
 
 from orbiflex.cli import main
-from orbiflex.closed_loop import reduced_dynamics
-from orbiflex.control_designs import gains_from_orbit_units
+from orbiflex.control.closed_loop import reduced_dynamics
+from orbiflex.control.designs import gains_from_orbit_units
 from orbiflex.errors import ConfigError
 from orbiflex.fmu import PlantFunction
 from orbiflex.sweep import SweepError, load_sweep_spec, run_sweep

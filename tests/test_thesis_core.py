@@ -8,7 +8,7 @@ import pytest
 import yaml
 from fmpy import simulate_fmu
 
-from orbiflex.equilibrium import find_equilibrium
+from orbiflex.control.equilibrium import find_equilibrium
 from orbiflex.fmu import PlantFunction
 from physics import CONFIGS, fmu_for
 

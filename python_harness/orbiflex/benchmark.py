@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 from fmpy import simulate_fmu
 
-from .build import REPO, build_fmu, core_binary
+from .fmu.build import REPO, build_fmu, core_binary
 from .config import load_config, write_normalized_json
-from .fmu import PlantFunction
+from .fmu.plant import PlantFunction
 
 
 def fmi_derivative_microseconds(fmu_path, *, calls=20000):

@@ -84,7 +84,7 @@ def _parser():
                        "quasi-open loop (§5.3.1); pd: body-frame PD with saturation; lqr: LQR on the "
                        "exact linearization")
     which.add_argument("--loop", metavar="LOOP.yaml", help="controller FMUs and their connections by name "
-                       "(format: orbiflex.loop_blocks.load_loop)")
+                       "(format: orbiflex.control.loop_blocks.load_loop)")
     control.add_argument("--orbits", type=float, default=0.01, help="orbits to simulate (default 0.01)")
     control.add_argument("--kp-bar", type=float, help="flt/qclc/qolc position gain in orbit-rate units (36e4)")
     control.add_argument("--kv-bar", type=float, help="flt/qclc/qolc velocity gain in orbit-rate units (1.2e3)")
@@ -153,8 +153,8 @@ def _parser():
 
 def _build(arguments):
     """``orbiflex build``: build the spacecraft (or a controller) FMU and print its path."""
-    from .build import build_fmu
-    from .controller_fmus import build_controller_fmu
+    from .fmu.build import build_fmu
+    from .fmu.controllers import build_controller_fmu
 
     if arguments.controller:
         print(build_controller_fmu(arguments.config, arguments.controller, arguments.output))
@@ -164,8 +164,8 @@ def _build(arguments):
 
 def _control(arguments):
     """``orbiflex control``: run the closed loop, print its metrics, write the requested files."""
-    from .control_run import plot_control, run_control, write_control_csv
-    from .simulate import parse_assignments
+    from .control.run import plot_control, run_control, write_control_csv
+    from .simulation.simulate import parse_assignments
 
     gains = {name: getattr(arguments, name) for name in ("kp_bar", "kv_bar", "kp", "kv", "kd")
              if getattr(arguments, name) is not None}
@@ -187,8 +187,8 @@ def _control(arguments):
 
 def _simulate(arguments):
     """``orbiflex simulate``: simulate, write the requested files, print a summary."""
-    from .simulate import load_model_description, parse_assignments, resolve_fmu, result_to_csv, simulate, \
-        variable_units
+    from .fmu.model_description import load_model_description, resolve_fmu, variable_units
+    from .simulation.simulate import parse_assignments, result_to_csv, simulate
 
     fmu = resolve_fmu(arguments.config)
     start_values = parse_assignments(arguments.assignments,
@@ -202,7 +202,7 @@ def _simulate(arguments):
     if arguments.output:
         written.append(result_to_csv(result, arguments.output))
     if arguments.plot:
-        from .plots import plot_response
+        from .simulation.plots import plot_response
 
         written.append(plot_response(result, arguments.plot))
     print(_summary(result, fmu=fmu, orbits=arguments.orbits, wall_time=wall_time))
@@ -212,7 +212,7 @@ def _simulate(arguments):
 
 def _summary(result, *, fmu, orbits, wall_time):
     """A few lines a dynamicist checks first: final attitude, largest tip deflection, Jacobi drift."""
-    from .plots import tip_names
+    from .simulation.plots import tip_names
 
     names = result.dtype.names
     lines = [f"{fmu}: {orbits:g} orbit(s), {result['time'][-1]:g} s simulated, {len(result)} samples, "
@@ -238,15 +238,15 @@ def _summary(result, *, fmu, orbits, wall_time):
 
 def _info(arguments):
     """``orbiflex info``: print the variable tables."""
-    from .info import describe
+    from .fmu.info import describe
 
     print(describe(arguments.config))
 
 
 def _equilibrium(arguments):
     """``orbiflex equilibrium``: print the equilibrium attitude and modal deflections."""
-    from .equilibrium import find_equilibrium
-    from .simulate import resolve_fmu
+    from .control.equilibrium import find_equilibrium
+    from .fmu.model_description import resolve_fmu
 
     fmu = resolve_fmu(arguments.config)
     equilibrium = find_equilibrium(fmu)

@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import root
 
-from .errors import SimulationError
-from .fmu import PlantFunction
+from ..errors import SimulationError
+from ..fmu.plant import PlantFunction
 
 
 def find_equilibrium(fmu_path, *, parameters=None, guess=None, tolerance=1e-12):

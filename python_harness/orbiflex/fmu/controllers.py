@@ -32,9 +32,9 @@ from pathlib import Path
 import numpy as np
 
 from .build import REPO, build_fmu
-from .config import load_config
-from .errors import BuildError
-from .fmu import PlantFunction
+from ..config import load_config
+from ..errors import BuildError
+from .plant import PlantFunction
 
 __all__ = ["CONTROLLER_KINDS", "build_controller_fmu", "controller_resources", "flt_gains"]
 

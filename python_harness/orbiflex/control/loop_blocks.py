@@ -1,6 +1,6 @@
 """The controllers a closed loop can hold, behind one interface.
 
-:func:`as_block` turns what the user hands :func:`orbiflex.closed_loop.simulate_closed_loop`
+:func:`as_block` turns what the user hands :func:`orbiflex.control.closed_loop.simulate_closed_loop`
 into a :class:`Block`:
 
 * a Python callable ``controller(t, x, plant) -> {plant input: value}``;
@@ -26,8 +26,8 @@ from dataclasses import dataclass, field
 import control
 import numpy as np
 
-from .errors import SimulationError
-from .fmu import PlantFunction
+from ..errors import SimulationError
+from ..fmu.plant import PlantFunction
 
 __all__ = ["Block", "ControllerFmu", "LinearController", "as_block", "load_loop", "plant_name"]
 
@@ -299,7 +299,7 @@ LOOP_CONTROLLER_KEYS = ("fmu", "connections", "outputs", "parameters", "sample_t
 
 
 def load_loop(path):
-    """The controller FMUs of a small YAML loop file, for :func:`orbiflex.closed_loop.simulate_closed_loop`.
+    """The controller FMUs of a small YAML loop file, for :func:`orbiflex.control.closed_loop.simulate_closed_loop`.
 
     ::
 
@@ -323,8 +323,8 @@ def load_loop(path):
     """
     from pathlib import Path
 
-    from .config import read_config_data
-    from .errors import ConfigError
+    from ..config import read_config_data
+    from ..errors import ConfigError
 
     path = Path(path)
     data = read_config_data(path)

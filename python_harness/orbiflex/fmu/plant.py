@@ -16,7 +16,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import (FMU2Model, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, free)
 
-from .errors import SimulationError
+from ..errors import SimulationError
 
 
 class PlantFunction:

@@ -14,11 +14,11 @@ import tempfile
 import zipfile
 from pathlib import Path
 
-from .config import load_config, write_normalized_json
-from .errors import BuildError
+from ..config import load_config, write_normalized_json
+from ..errors import BuildError
 
 #: The repository root (python_harness/orbiflex/build.py -> repo).
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[3]
 #: Where CMake builds the core; ``ORBIFLEX_CORE_DIR`` overrides it.
 CORE_DIR = Path(os.environ.get("ORBIFLEX_CORE_DIR", REPO / "build" / "core"))
 
@@ -81,7 +81,7 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
     controller : dict, optional
         Build a controller FMU for this spacecraft instead of the spacecraft
         itself: the content of its ``resources/controller.json`` (see
-        :func:`orbiflex.controller_fmus.controller_resources`).
+        :func:`orbiflex.fmu.controllers.controller_resources`).
 
     Returns
     -------

@@ -1,4 +1,4 @@
-"""Attitude controllers for :func:`orbiflex.closed_loop.simulate_closed_loop`.
+"""Attitude controllers for :func:`orbiflex.control.closed_loop.simulate_closed_loop`.
 
 * :func:`flt_controller` — the feedback linearization (computed torque) of
   thesis §5.2-5.4, Eqs. 5.2 and 5.8: ``Q_r = M~ v + F~`` with
@@ -15,7 +15,7 @@
 * :func:`pd_controller` — PD on body-frame torques with saturation (the
   ``pd`` controller FMU's law).
 * :func:`state_feedback`, :func:`lqr_design`, :func:`place_design` — full-state
-  feedback designed on an exact linearization (:func:`orbiflex.linearization.linearize`),
+  feedback designed on an exact linearization (:func:`orbiflex.control.linearization.linearize`),
   returned as python-control systems with the operating point, for the loop.
 """
 from __future__ import annotations
@@ -26,7 +26,7 @@ import control
 import numpy as np
 
 from .closed_loop import _state_nominals, reduced_dynamics
-from .fmu import PlantFunction
+from ..fmu.plant import PlantFunction
 from .loop_blocks import LinearController
 
 __all__ = ["flt_controller", "gains_from_orbit_units", "linearize_fd", "lqr_controller", "pd_controller",
@@ -84,7 +84,7 @@ def flt_controller(*, kp, kv, q_desired=(0.0, 0.0, 0.0), switch_on_time=0.0, red
     reduced_terms : callable, optional
         ``reduced_terms(plant, t, x) -> (M~, F~)``, where the controller
         takes M~ and F~ of Eq. 5.8a from: by default
-        :func:`orbiflex.closed_loop.reduced_dynamics`, the plant's actual
+        :func:`orbiflex.control.closed_loop.reduced_dynamics`, the plant's actual
         state (quasi-closed loop, §5.3.2); :func:`qolc_controller` passes a
         model's (quasi-open loop, §5.3.1).
 
@@ -92,7 +92,7 @@ def flt_controller(*, kp, kv, q_desired=(0.0, 0.0, 0.0), switch_on_time=0.0, red
     -------
     callable
         ``controller(t, x, plant) -> {"Q_pitch": ..., "Q_roll": ..., "Q_yaw": ...}``
-        for :func:`orbiflex.closed_loop.simulate_closed_loop`; its attribute
+        for :func:`orbiflex.control.closed_loop.simulate_closed_loop`; its attribute
         ``desired(t)`` is the checked desired trajectory, an array of rows
         (q_d, q_d_dot, q_d_ddot).
 
@@ -304,7 +304,7 @@ def state_feedback(linearization, gain, *, name="state_feedback"):
     Parameters
     ----------
     linearization : control.StateSpace
-        From :func:`orbiflex.linearization.linearize` (its ``operating_point`` gives x0, u0).
+        From :func:`orbiflex.control.linearization.linearize` (its ``operating_point`` gives x0, u0).
     gain : array_like, shape (inputs, states)
         K.
     name : str, optional
@@ -312,7 +312,7 @@ def state_feedback(linearization, gain, *, name="state_feedback"):
 
     Returns
     -------
-    orbiflex.loop_blocks.LinearController
+    orbiflex.control.loop_blocks.LinearController
         A static python-control system reading the plant's states and driving its inputs,
         with attributes ``gain`` (K) and ``closed_loop_poles`` (eigenvalues of A - B K).
     """
@@ -404,7 +404,7 @@ def qolc_controller(fmu_path, *, kp, kv, t_end, q_desired=(0.0, 0.0, 0.0), switc
     """
     from scipy.integrate import solve_ivp
 
-    from .errors import SimulationError
+    from ..errors import SimulationError
 
     t_end = float(t_end)
     if not (math.isfinite(t_end) and t_end > 0):

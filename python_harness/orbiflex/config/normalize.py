@@ -73,7 +73,7 @@ import numpy as np
 import yaml
 from scipy.optimize import brentq
 
-from .errors import ConfigError
+from ..errors import ConfigError
 
 __all__ = [
     "BODY_KINDS",

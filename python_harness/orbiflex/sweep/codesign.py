@@ -2,7 +2,7 @@
 
 A sweep spec (YAML) names a spacecraft configuration, a controller, a run length and a grid;
 :func:`run_sweep` (or ``orbiflex sweep SPEC.yaml``) runs the closed loop
-(:func:`orbiflex.closed_loop.simulate_closed_loop`) at every grid point, in parallel with
+(:func:`orbiflex.control.closed_loop.simulate_closed_loop`) at every grid point, in parallel with
 Dask, and writes into the output directory::
 
     OUT/<config>.fmu   the plant FMU, built once from the configuration
@@ -83,22 +83,23 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
-from scipy.integrate import simpson
 
-from .build import build_fmu
-from .closed_loop import simulate_closed_loop
-from .config import read_config_data
-from .control_designs import ATTITUDE_INPUTS, bryson_lqr_design, flt_controller, gains_from_orbit_units
-from .errors import ConfigError, OrbiflexError, SimulationError
-from .linearization import linearize
-from .plots import ATTITUDE_NAMES, TIP_SUFFIXES
-from .simulate import continuous_state_names, load_model_description, output_names, parse_assignments, \
-    start_value, variable_units
+from ..fmu.build import build_fmu
+from ..control.closed_loop import simulate_closed_loop
+from ..config import read_config_data
+from ..control.designs import bryson_lqr_design, flt_controller, gains_from_orbit_units
+from ..errors import ConfigError, OrbiflexError, SimulationError
+from ..control.linearization import linearize
+from ..control.metrics import POINTING_OUTPUT, metric_columns, point_metrics
+from ..simulation.plots import TIP_SUFFIXES
+from ..fmu.model_description import continuous_state_names, load_model_description, output_names, start_value, \
+    variable_units
+from ..simulation.simulate import markdown_cell, parse_assignments
 
 import matplotlib.pyplot as plt  # noqa: E402,I001  (after .plots has chosen the Agg backend)
 
 __all__ = ["Axis", "SweepError", "SweepReport", "SweepSpec", "controller_from_spec", "evaluate_point",
-           "load_sweep_spec", "metric_columns", "point_metrics", "run_sweep"]
+           "load_sweep_spec", "run_sweep"]
 
 #: Controller types and, for each, its numeric settings (all required, in the controller mapping or
 #: as a grid axis) with their lower bounds (a setting must be a finite number > its bound).
@@ -110,7 +111,6 @@ CONTROLLER_SETTINGS = {
 CRITICAL = "critical"
 SOLVER_METHODS = ("LSODA", "Radau", "BDF", "DOP853", "RK45", "RK23")
 DEFAULT_SOLVER = {"method": "LSODA", "rtol": 1e-8, "sample_time": None}
-POINTING_OUTPUT = "pointing.total"
 RESULTS = "results.csv"
 STATUS_OK, STATUS_FAILED = "ok", "failed"
 _BOOKKEEPING = ("status", "error", "spec_hash")
@@ -511,7 +511,7 @@ def controller_from_spec(settings, *, fmu_path, parameters, orbital_rate):
     Returns
     -------
     callable or LinearController
-        For :func:`orbiflex.closed_loop.simulate_closed_loop`: the FLT as ``controller(t, x, plant)``,
+        For :func:`orbiflex.control.closed_loop.simulate_closed_loop`: the FLT as ``controller(t, x, plant)``,
         the LQR as a python-control system on the exact linearization at x = 0, t = 0.
     """
     if settings["type"] == "flt":
@@ -522,76 +522,6 @@ def controller_from_spec(settings, *, fmu_path, parameters, orbital_rate):
     model = linearize(fmu_path, np.zeros(nx), parameters=parameters)   # exact: directional derivatives
     return bryson_lqr_design(model, angle_deg=settings["angle_deg"], rate_deg_s=settings["rate_deg_s"],
                              torque=settings["torque"])
-
-
-def metric_columns(*, tips, pointing, torques=ATTITUDE_INPUTS):
-    """The metric column names (units in brackets) for the given torque inputs, tip outputs and pointing output."""
-    return ([f"peak |{name}| [N.m]" for name in torques] + ["peak |Q| [N.m]", "control effort [N.m.s]", "settling time [s]",
-            "final error [deg]"] + [f"peak |{tip}| [m]" for tip in tips] + (["pointing error [m]"] if pointing else []))
-
-
-def point_metrics(run, *, settling, tips=(), pointing_time=None, torques=ATTITUDE_INPUTS):
-    """The metrics of one closed-loop run.
-
-    Parameters
-    ----------
-    run : dict
-        A result of :func:`orbiflex.closed_loop.simulate_closed_loop` that recorded ``tips``
-        (and ``pointing.total`` when ``pointing_time`` is given).
-    settling : tuple
-        ``("relative", fraction)`` of the initial error, or ``("absolute_deg", band)`` [deg].
-    tips : sequence of str
-        Tip-deflection outputs [m].
-    pointing_time : float, optional
-        When the pointing error is taken [s].
-    torques : sequence of str, optional
-        The plant inputs the controller drives [N m]; default the generalized torques.
-
-    Returns
-    -------
-    dict
-        :func:`metric_columns` -> value (SI, the final error in deg).
-
-    Raises
-    ------
-    SimulationError
-        A relative band with a zero initial attitude error (the band would be empty).
-    """
-    t = run["time"]
-    torque_names = torques
-    torques = np.column_stack([run["inputs"][name] for name in torque_names])
-    error = np.max(np.abs(np.column_stack([run["states"][name] for name in ATTITUDE_NAMES])), axis=1)
-    kind, value = settling
-    if kind == "relative" and error[0] == 0:
-        raise SimulationError("metrics.settling.relative needs a non-zero initial attitude error; "
-                              "use metrics.settling.absolute_deg")
-    band = value * error[0] if kind == "relative" else math.radians(value)
-    norm = np.linalg.norm(torques, axis=1)
-    effort = float(simpson(norm, x=t)) if len(t) > 2 else float(np.trapezoid(norm, t))   # angular impulse, integral of |Q| dt
-    values = [*np.max(np.abs(torques), axis=0), np.max(norm), effort, _settling_time(t, error, band),
-              math.degrees(error[-1])]
-    values += [np.max(np.abs(run["outputs"][tip])) for tip in tips]
-    if pointing_time is not None:
-        values.append(np.interp(pointing_time, t, run["outputs"][POINTING_OUTPUT]))
-    columns = metric_columns(tips=tips, pointing=pointing_time is not None, torques=torque_names)
-    return dict(zip(columns, map(float, values)))
-
-
-def _settling_time(t, error, band):
-    """The last time ``error`` leaves ``band``: 0 if never, NaN if still outside at the end.
-
-    The crossing between the samples k (outside) and k + 1 (inside) is interpolated in
-    log(error), exact for an exponential decay (linearly when the error reaches zero).
-    """
-    outside = np.flatnonzero(error > band)
-    if outside.size == 0:
-        return 0.0
-    k = outside[-1]
-    if k == len(t) - 1:
-        return math.nan
-    before, after = error[k], error[k + 1]
-    fraction = math.log(before / band) / math.log(before / after) if after > 0 else (before - band) / before
-    return float(t[k] + fraction * (t[k + 1] - t[k]))
 
 
 def evaluate_point(fmu_path, plan, values):
@@ -847,17 +777,16 @@ def _write_results(path, rows, columns):
 
 def _write_table(path, rows, spec, plan):
     """The current grid's rows as a Markdown table (4 significant digits)."""
-    from .studies import _markdown_cell
 
     header = [_label(axis) for axis in spec.axes] + plan.columns() + ["status"]
     lines = [f"# Sweep {spec.path.stem}: {spec.description}".rstrip(": "), "",
              f"{spec.config}, {spec.duration_orbits:g} orbit(s), controller {spec.controller['type']}, "
              f"settling band {spec.settling[0]} {spec.settling[1]:g}", "",
-             "| " + " | ".join(map(_markdown_cell, header)) + " |", "|" + "---|" * len(header)]
+             "| " + " | ".join(map(markdown_cell, header)) + " |", "|" + "---|" * len(header)]
     for row in rows:
         cells = [f"{row[axis.name]:.6g}" for axis in spec.axes] + [f"{row[name]:.4g}" for name in plan.columns()]
         status = row["status"] if row["status"] == STATUS_OK else f"{row['status']}: {row['error']}"
-        lines.append("| " + " | ".join(map(_markdown_cell, cells + [status])) + " |")
+        lines.append("| " + " | ".join(map(markdown_cell, cells + [status])) + " |")
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
 

@@ -7,12 +7,12 @@ Controllers (thesis chapter 5 and what a controls engineer adds):
   quasi-closed-loop control of a flexible one (the two are the same FMU);
 * ``qolc`` — the quasi-open-loop FMU, M~, F~ from its own model (§5.3.1);
 * ``pd`` — the PD FMU on body-frame torques with saturation;
-* ``lqr`` — LQR on the exact linearization (:func:`orbiflex.linearization.linearize`)
+* ``lqr`` — LQR on the exact linearization (:func:`orbiflex.control.linearization.linearize`)
   about the equilibrium, Bryson's rule weights, as a python-control system.
 
 The run records the torques, the tip deflections and the pointing error (when
 the configuration has a pointing block) and reports the metrics of
-:func:`orbiflex.sweep.point_metrics`.
+:func:`orbiflex.control.metrics.point_metrics`.
 """
 from __future__ import annotations
 
@@ -24,14 +24,14 @@ from pathlib import Path
 import numpy as np
 
 from .closed_loop import simulate_closed_loop
-from .control_designs import ATTITUDE_INPUTS, bryson_lqr_design
-from .controller_fmus import CONTROLLER_KINDS, build_controller_fmu, flt_gains
-from .errors import SimulationError
-from .fmu import PlantFunction
+from .designs import ATTITUDE_INPUTS, bryson_lqr_design
+from ..fmu.controllers import CONTROLLER_KINDS, build_controller_fmu, flt_gains
+from ..errors import SimulationError
+from ..fmu.plant import PlantFunction
 from .linearization import linearize
 from .loop_blocks import ControllerFmu, load_loop
-from .plots import ATTITUDE_NAMES, TIP_SUFFIXES
-from .sweep import POINTING_OUTPUT, point_metrics
+from .metrics import POINTING_OUTPUT, point_metrics
+from ..simulation.plots import ATTITUDE_NAMES, TIP_SUFFIXES
 
 __all__ = ["CONTROL_CHOICES", "ControlRun", "run_control", "plot_control", "write_control_csv"]
 
@@ -65,7 +65,7 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
         Run length in orbits.
     gains : dict, optional
         flt/qclc/qolc: ``kp_bar``, ``kv_bar`` (orbit-rate units) or ``kp``, ``kv``
-        [s^-2, s^-1] (:func:`orbiflex.controller_fmus.flt_gains`); pd: ``kp``, ``kd``
+        [s^-2, s^-1] (:func:`orbiflex.fmu.controllers.flt_gains`); pd: ``kp``, ``kd``
         [N m/rad, N m s/rad] per body axis (scalar or three).
     switch_on_time : float, optional
         flt/qclc/qolc: the controller acts from this time [s] on.
@@ -82,7 +82,7 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
     fmu_dir : path-like, optional
         Where the FMUs are built (default ``build/fmus``).
     loop : path-like, optional
-        A loop file of controller FMUs and their connections (:func:`orbiflex.loop_blocks.load_loop`)
+        A loop file of controller FMUs and their connections (:func:`orbiflex.control.loop_blocks.load_loop`)
         instead of ``kind``.
 
     Returns
@@ -95,7 +95,7 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
         raise SimulationError(f"--controller must be one of {', '.join(CONTROL_CHOICES)} (got {kind!r})")
     if not (math.isfinite(orbits) and orbits > 0):
         raise SimulationError(f"orbits must be finite and > 0 (got {orbits!r})")
-    from .build import REPO, build_fmu
+    from ..fmu.build import REPO, build_fmu
 
     config = Path(config)
     if config.suffix not in (".yaml", ".yml"):

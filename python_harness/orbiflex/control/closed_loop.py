@@ -10,7 +10,7 @@ Inputs the controller does not return are zero.
 The controller may read the reduced librational dynamics of Eq. 5.8a,
 ``M~ q_r_dd + F~ = Q_r``, with :func:`reduced_dynamics`; that is what the
 feedback linearization of thesis §5.2-5.4 needs (see
-:mod:`orbiflex.control_designs`).
+:mod:`orbiflex.control.designs`).
 """
 from __future__ import annotations
 
@@ -20,8 +20,8 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .errors import SimulationError
-from .fmu import PlantFunction
+from ..errors import SimulationError
+from ..fmu.plant import PlantFunction
 from .loop_blocks import as_block
 
 __all__ = ["simulate_closed_loop", "reduced_dynamics", "REDUCED_MASS_NAMES", "REDUCED_FORCE_NAMES"]
@@ -75,9 +75,9 @@ def simulate_closed_loop(fmu_path, controller, *, t_end, method="LSODA", rtol=1e
         name to value (SI; it may call :func:`reduced_dynamics`), a
         python-control system (``StateSpace``, ``TransferFunction``,
         ``NonlinearIOSystem``; continuous or discrete), a
-        :class:`orbiflex.loop_blocks.LinearController` or a
-        :class:`orbiflex.loop_blocks.ControllerFmu` (see
-        :mod:`orbiflex.loop_blocks`). Plant inputs no controller sets are
+        :class:`orbiflex.control.loop_blocks.LinearController` or a
+        :class:`orbiflex.control.loop_blocks.ControllerFmu` (see
+        :mod:`orbiflex.control.loop_blocks`). Plant inputs no controller sets are
         zero; two controllers may not set the same input.
     t_end : float
         End time [s]; the run starts at t = 0.

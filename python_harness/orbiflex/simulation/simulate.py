@@ -23,21 +23,16 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import SimulationError
+from ..errors import SimulationError
+from ..fmu.model_description import (continuous_state_names, load_model_description, output_names, resolve_fmu,
+                                      settable_names, start_value, variable_units)
 
 __all__ = [
     "UNIT_SUFFIXES",
-    "continuous_state_names",
-    "load_model_description",
-    "output_names",
     "parse_assignments",
-    "resolve_fmu",
+    "markdown_cell",
     "result_to_csv",
-    "settable_names",
     "simulate",
-    "start_value",
-    "variable_unit",
-    "variable_units",
 ]
 
 #: Unit suffixes :func:`parse_assignments` accepts: suffix -> (SI unit, factor to SI).
@@ -49,7 +44,6 @@ UNIT_SUFFIXES = {
 }
 
 SOLVERS = ("CVode", "Euler")
-CONFIG_SUFFIXES = (".yaml", ".yml")
 
 #: fmpy's CVode takes at most this many internal steps per output interval.
 CVODE_MAX_STEPS_PER_INTERVAL = 500
@@ -66,112 +60,7 @@ _CVODE_ERROR = re.compile(r"CVode error \(code (-?\d+)\) in module \S+, function
 
 
 # --------------------------------------------------------------------------
-# The model and its variables
-
-
-def resolve_fmu(model):
-    """The FMU of a model given as an ``.fmu`` file or a YAML configuration.
-
-    Parameters
-    ----------
-    model : str or os.PathLike
-        An ``.fmu`` file, or a ``.yaml``/``.yml`` configuration, which is
-        built with :func:`orbiflex.build.build_fmu` into ``build/fmus/``.
-
-    Returns
-    -------
-    pathlib.Path
-        The FMU file.
-
-    Raises
-    ------
-    SimulationError
-        The FMU does not exist, or ``model`` is neither an FMU nor a YAML file.
-    ConfigError, BuildError
-        Building the FMU from the configuration failed.
-    """
-    path = Path(model)
-    suffix = path.suffix.lower()
-    if suffix in CONFIG_SUFFIXES:
-        from .build import build_fmu  # the build machinery (CMake, describe tool) is only needed here
-
-        return build_fmu(path)
-    if suffix != ".fmu":
-        raise SimulationError(f"{path}: expected an .fmu file or a .yaml configuration (got suffix {suffix!r})")
-    if not path.is_file():
-        raise SimulationError(f"{path}: no such FMU file")
-    return path
-
-
-def load_model_description(fmu):
-    """Read the model description of an FMU.
-
-    Parameters
-    ----------
-    fmu : str or os.PathLike
-        The FMU file.
-
-    Returns
-    -------
-    fmpy.model_description.ModelDescription
-        The parsed ``modelDescription.xml``.
-
-    Raises
-    ------
-    SimulationError
-        The file is missing, not an FMU, or its model description is invalid.
-    """
-    from fmpy import read_model_description
-
-    try:
-        return read_model_description(os.fspath(fmu))
-    except Exception as exc:  # fmpy raises plain Exception, zipfile and lxml errors
-        raise SimulationError(f"{fmu}: cannot read the model description ({exc})") from exc
-
-
-def continuous_state_names(model_description):
-    """Names of the continuous states, in state-vector order (``pitch``, ..., ``pitch_rate``, ...)."""
-    return [derivative.variable.derivative.name for derivative in model_description.derivatives]
-
-
-def output_names(model_description):
-    """Names of the variables with causality ``output``, in model-description order."""
-    return [output.variable.name for output in model_description.outputs]
-
-
-def settable_names(model_description):
-    """Names of the variables a start value can be given for: parameters, inputs and states."""
-    return [variable.name for variable in model_description.modelVariables if variable.start is not None]
-
-
-def variable_units(model_description):
-    """Unit of every variable, ``name -> unit`` (``""`` for a dimensionless one)."""
-    return {variable.name: variable_unit(variable) for variable in model_description.modelVariables}
-
-
-def start_value(model_description, name):
-    """The start value of a variable, as a float.
-
-    Raises
-    ------
-    SimulationError
-        The model has no such variable, or it has no start value.
-    """
-    for variable in model_description.modelVariables:
-        if variable.name == name:
-            if variable.start is None:
-                raise SimulationError(f"{model_description.modelName}: {name} has no start value")
-            return float(variable.start)
-    raise SimulationError(f"{model_description.modelName}: has no variable {name!r}")
-
-
-def variable_unit(variable):
-    """Unit of an fmpy ``ScalarVariable``, declared on it or on its type (``""`` when none)."""
-    if variable.unit:
-        return variable.unit
-    if variable.declaredType is not None and getattr(variable.declaredType, "unit", None):
-        return variable.declaredType.unit
-    return ""
+# Names
 
 
 def _check_names(names, *, known, what, model_name):
@@ -543,3 +432,8 @@ def result_to_csv(result, path, *, model_description=None):
         stream.write("# " + ",".join(units[name] or "-" for name in names) + "\n")
         np.savetxt(stream, columns, delimiter=",", fmt="%.17g")
     return destination
+
+
+def markdown_cell(text):
+    """A Markdown table cell with its pipes escaped (``max |tip|`` would otherwise split the cell)."""
+    return text.replace("|", "\\|")

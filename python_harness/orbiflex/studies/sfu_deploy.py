@@ -24,8 +24,7 @@ t = 0 and from rest in the design attitude.
   retrievals as well: "when only one of the SAPs is deployed, its retrieval is found to be a
   difficult task" (§4.5) -- the pedal that failed to deploy is the one that is not retrieved.
 
-The study registers itself in :data:`orbiflex.studies.STUDIES` when this module is imported
-(``orbiflex.studies`` imports it at its end).
+:data:`orbiflex.studies.STUDIES` lists it (and its variants ``-material``, ``-appendage``) by its ``name``.
 """
 
 from __future__ import annotations
@@ -39,11 +38,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .build import REPO
-from .errors import SimulationError
-from .plots import ATTITUDE_NAMES
-from .studies import (STUDIES, Comparison, Curve, Panel, StudyError, StudyReport, StudyWorkspace, _figure,
-                      _libration_panel, _markdown_cell, _orbits, _series, _value_at_orbit, find_body, with_block,
+from ..fmu.build import REPO
+from ..errors import SimulationError
+from ..simulation.plots import ATTITUDE_NAMES
+from ..simulation.simulate import markdown_cell
+from .common import (Comparison, Curve, Panel, StudyError, StudyReport, StudyWorkspace, _figure,
+                      _libration_panel, _orbits, _series, _value_at_orbit, find_body, with_block,
                       load_config_dict)
 
 __all__ = [
@@ -663,7 +663,7 @@ class SfuReport(StudyReport):
         agreed, total = self.agreement
         lines = [f"## {self.name}: stability (Table 4-6)", "", "| " + " | ".join(STABILITY_COLUMNS) + " |",
                  "|" + "---|" * 4 + "---:|" + "---|" * 3 + "---:|" * 5 + "---|---|"]
-        lines += ["| " + " | ".join(_markdown_cell(cell) for cell in row.cells()) + " |" for row in self.stability]
+        lines += ["| " + " | ".join(markdown_cell(cell) for cell in row.cells()) + " |" for row in self.stability]
         lines += ["", f"Agreement with Table 4-6: {agreed} of {total} cases.", "", ""]
         quoted = super().markdown().replace(f"## {self.name}", f"## {self.name}: the thesis's quoted numbers (§4.5)",
                                             1)
@@ -798,7 +798,7 @@ def sfu_deploy(*, out_root="out", orbits=None, deployment_model="thesis", oop_ma
 
 sfu_deploy.description = ("SFU solar array pedal deployment and retrieval with the thesis's (m'/m) term, both or one "
                           "pedal: stability (thesis §4.5, Table 4-6, Figs. 4-31 to 4-35)")
-STUDIES[STUDY_NAME] = sfu_deploy
+sfu_deploy.name = STUDY_NAME
 
 
 def sfu_deploy_material(*, out_root="out", orbits=None):
@@ -808,7 +808,7 @@ def sfu_deploy_material(*, out_root="out", orbits=None):
 
 sfu_deploy_material.description = ("SFU deployment/retrieval with the momentum-conserving material model, "
                                    "without the thesis's (m'/m) term (thesis §4.5, Table 4-6)")
-STUDIES[f"{STUDY_NAME}-material"] = sfu_deploy_material
+sfu_deploy_material.name = f"{STUDY_NAME}-material"
 
 
 def sfu_deploy_appendage(*, out_root="out", orbits=None):
@@ -825,4 +825,4 @@ def sfu_deploy_appendage(*, out_root="out", orbits=None):
 
 sfu_deploy_appendage.description = ("SFU deployment/retrieval with the (m'/m) term per pedal and the OOP unit rolled "
                                     "whole (thesis §4.5, Table 4-6)")
-STUDIES[f"{STUDY_NAME}-appendage"] = sfu_deploy_appendage
+sfu_deploy_appendage.name = f"{STUDY_NAME}-appendage"

@@ -22,7 +22,7 @@ matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 import numpy as np  # noqa: E402
 
-from .simulate import start_value  # noqa: E402
+from ..fmu.model_description import start_value  # noqa: E402
 
 __all__ = ["ATTITUDE_NAMES", "TIP_SUFFIXES", "plot_response", "tip_names"]
 
@@ -47,7 +47,7 @@ def plot_response(result, path, *, title=None, period=None):
     Parameters
     ----------
     result : numpy.ndarray
-        A structured array from :func:`orbiflex.simulate.simulate`.
+        A structured array from :func:`orbiflex.simulation.simulate.simulate`.
     path : str or os.PathLike
         The PNG file to write; missing parent directories are created.
     title : str, optional

@@ -6,7 +6,7 @@ fmi2GetDirectionalDerivative with a unit seed (FMI 2.0 §3.2.1) — the core's
 forward-mode automatic differentiation, not differences. The result is a
 ``control.StateSpace`` in deviation variables whose operating point travels
 with it (``operating_point``), so that a design on it can be put in the loop
-directly (:func:`orbiflex.control_designs.state_feedback`).
+directly (:func:`orbiflex.control.designs.state_feedback`).
 """
 from __future__ import annotations
 
@@ -15,10 +15,10 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from .control_designs import ATTITUDE_INPUTS
+from .designs import ATTITUDE_INPUTS
 from .equilibrium import find_equilibrium
-from .errors import SimulationError
-from .fmu import PlantFunction
+from ..errors import SimulationError
+from ..fmu.plant import PlantFunction
 
 __all__ = ["OperatingPoint", "linearize", "signal_label"]
 
@@ -47,7 +47,7 @@ def linearize(fmu_path, at=None, *, inputs=ATTITUDE_INPUTS, outputs=None, t=0.0,
         The plant FMU; it must provide directional derivatives.
     at : None, "equilibrium", dict or array_like, optional
         The state to linearize about: the FMU's initial state (None), its
-        equilibrium (:func:`orbiflex.equilibrium.find_equilibrium`), the
+        equilibrium (:func:`orbiflex.control.equilibrium.find_equilibrium`), the
         initial state with some states replaced (``{"yaw": 0.013}``), or a
         full state vector in the plant's state order.
     inputs : sequence of str, optional

@@ -8,7 +8,7 @@ model declares, e.g. degrees for angles) and descriptions.
 
 from __future__ import annotations
 
-from .simulate import continuous_state_names, load_model_description, resolve_fmu, variable_unit
+from .model_description import continuous_state_names, load_model_description, resolve_fmu, variable_unit
 
 __all__ = ["describe"]
 
