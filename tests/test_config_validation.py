@@ -324,8 +324,9 @@ def test_unknown_kind_lists_the_valid_kinds(tmp_path):
 def test_negative_mass_message_reads_exactly(tmp_path):
     path = write_edited(tmp_path, {"bodies[1].mass": -270})
     error = rejection(path)
-    assert str(error) == f"{path}: boom.mass must be > 0 (got -270)"
-    assert error.field == "boom.mass"
+    line = path.read_text(encoding="utf-8").splitlines().index("  mass: -270") + 1
+    assert str(error) == f"{path}: line {line}: boom.mass must be > 0 (got -270)"
+    assert (error.field, error.line) == ("boom.mass", line)
 
 
 @pytest.mark.parametrize(("path", "value", "field", "fragment"), [
@@ -824,8 +825,9 @@ def test_slew_profile_not_smooth_enough(tmp_path, profile):
     path = write_edited(tmp_path, {"bodies[2].slew.profile": profile}, text=ARM_YAML)
     error = rejection(path)
     assert error.field == "lower_link.slew.profile"
+    assert error.line == path.read_text(encoding="utf-8").splitlines().index(f"    profile: {profile}") + 1
     assert str(error).startswith(
-        f"{path}: lower_link.slew.profile {profile!r} is not smooth enough: the prescribed angular acceleration "
+        f"{path}: line {error.line}: lower_link.slew.profile {profile!r} is not smooth enough: the prescribed angular acceleration "
         f"must be continuous; use sine_ramp or table")
     assert ("did you mean 'sine_ramp'?" in str(error)) == (profile == "sine_rmp")
 
@@ -963,3 +965,47 @@ def test_bad_deploy_blocks_are_refused(tmp_path, block, field, words):
         load_config(deploy_config(tmp_path, block))
     assert err.value.field == field
     assert words in str(err.value)
+
+
+# --------------------------------------------------------------------------
+# The typed model: the core's JSON unchanged, lines named, variants built in Python
+
+NORMALIZED = REPO / "tests" / "data" / "normalized"  # written by the hand-written normalizer the model replaced
+
+
+@pytest.mark.parametrize("path", sorted(NORMALIZED.glob("*.json")), ids=lambda path: path.stem)
+def test_normalized_json_is_byte_for_byte_what_the_core_read_before(path, tmp_path):
+    source = next(folder / f"{path.stem}.yaml" for folder in (REPO / "configs", REPO / "tests" / "data")
+                  if (folder / f"{path.stem}.yaml").is_file())
+    write_normalized_json(load_config(source), tmp_path / "spacecraft.json")
+    assert (tmp_path / "spacecraft.json").read_bytes() == path.read_bytes()
+
+
+def test_every_shipped_config_has_its_captured_normalized_json():
+    assert {path.stem for path in SHIPPED} <= {path.stem for path in NORMALIZED.glob("*.json")}
+
+
+def test_error_in_a_handwritten_file_names_its_line(tmp_path):
+    error = rejection(write_yaml(tmp_path, BASE_YAML.replace("length: 20.0", "length: twenty")))
+    assert error.line == BASE_YAML.splitlines().index("    length: 20.0") + 1
+    assert f": line {error.line}: boom.length must be a number (got 'twenty')" in str(error)
+
+
+def test_a_missing_key_names_the_line_of_its_block(tmp_path):
+    error = rejection(write_yaml(tmp_path, BASE_YAML.replace("    length: 4.0\n", "")))
+    assert error.field == "panel.length"
+    assert error.line == BASE_YAML.splitlines().index("  - name: panel") + 1
+
+
+def test_spacecraft_variant_in_python(tmp_path):
+    from orbiflex.config import Spacecraft
+
+    craft = Spacecraft.from_yaml(write_yaml(tmp_path, BASE_YAML))
+    longer = craft.with_body("boom", length=30.0, attach=[0.0, 2.0, 0.0])
+    assert longer.body("boom").length == 30.0 and craft.body("boom").length == 20.0
+    assert longer.to_core()["bodies"][1]["attach"] == [0.0, 2.0, 0.0]
+    assert longer.to_core()["bodies"][2] == craft.to_core()["bodies"][2]
+    with pytest.raises(ConfigError, match=r"boom\.length must be > 0 \(got -1\.0\)"):
+        craft.with_body("boom", length=-1.0)
+    with pytest.raises(ConfigError, match=r"tip\.attach must lie on the axis of beam 'boom' \(x in \[0, 10\]"):
+        craft.with_body("boom", length=10.0)  # the tip mass sits at x = 20 m

@@ -18,8 +18,8 @@ class OrbiflexError(Exception):
 class ConfigError(OrbiflexError):
     """A spacecraft configuration is malformed or non-physical.
 
-    The message names the file, the offending field and its value, e.g.
-    ``configs/fel.yaml: stinger.mass must be > 0 (got -270)``.
+    The message names the file, the line when it is known, the offending field and its value, e.g.
+    ``configs/fel.yaml: line 31: stinger.mass must be > 0 (got -270)``.
 
     Parameters
     ----------
@@ -33,6 +33,8 @@ class ConfigError(OrbiflexError):
         Dotted path of the offending field (``"stinger.mass"``,
         ``"bodies[2].name"``, ``"orbit.period"``); ``None`` when the problem
         concerns the file as a whole (malformed YAML, not a mapping).
+    line : int or None, optional
+        The line of the field in the file (1-based), when the configuration came from one.
 
     Attributes
     ----------
@@ -42,24 +44,27 @@ class ConfigError(OrbiflexError):
         Dotted path of the offending field.
     problem : str
         The message without the file and field prefix.
+    line : int or None
+        The line of the field.
     """
 
-    def __init__(self, problem, *, path, field=None):
+    def __init__(self, problem, *, path, field=None, line=None):
         self.path = str(path)
         self.field = field
         self.problem = problem
-        prefix = f"{self.path}: {field} " if field else f"{self.path}: "
+        self.line = line
+        prefix = self.path + (f": line {line}" if line is not None else "") + (f": {field} " if field else ": ")
         super().__init__(prefix + problem)
 
     def __reduce__(self):
         # Keyword-only arguments defeat Exception's default pickling
         # (needed when errors cross process boundaries).
-        return (_rebuild_config_error, (self.problem, self.path, self.field))
+        return (_rebuild_config_error, (self.problem, self.path, self.field, self.line))
 
 
-def _rebuild_config_error(problem, path, field):
+def _rebuild_config_error(problem, path, field, line):
     """Recreate a :class:`ConfigError` from its pickled parts."""
-    return ConfigError(problem, path=path, field=field)
+    return ConfigError(problem, path=path, field=field, line=line)
 
 
 class BuildError(OrbiflexError):

@@ -23,19 +23,15 @@ from __future__ import annotations
 
 import difflib
 
+from . import insat2_flt, mss_control, mss_slew, pmc_microgravity, pmc_thermal, sfu_deploy
 from .common import StudyError
-from .insat2_flt import insat2_flt
-from .mss_control import mss_control
-from .mss_slew import mss_slew
-from .pmc_microgravity import pmc_microgravity
-from .pmc_thermal import pmc_thermal
-from .sfu_deploy import sfu_deploy, sfu_deploy_appendage, sfu_deploy_material
 
 __all__ = ["STUDIES", "StudyError", "run_study"]
 
 #: Study name -> the study (called with ``out_root`` and ``orbits``; ``.description`` says what it reruns).
-STUDIES = {study.name: study for study in (mss_slew, pmc_thermal, pmc_microgravity, sfu_deploy, sfu_deploy_material,
-                                           sfu_deploy_appendage, insat2_flt, mss_control)}
+STUDIES = {study.name: study for study in (
+    mss_slew.mss_slew, pmc_thermal.pmc_thermal, pmc_microgravity.pmc_microgravity, sfu_deploy.sfu_deploy,
+    sfu_deploy.sfu_deploy_material, sfu_deploy.sfu_deploy_appendage, insat2_flt.insat2_flt, mss_control.mss_control)}
 
 
 def run_study(name, *, out_root="out", orbits=None):
