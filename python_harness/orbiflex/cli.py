@@ -12,6 +12,7 @@
                              [--solver CVode|Euler] [--step-size S] [--no-progress]
     orbiflex info CONFIG
     orbiflex equilibrium CONFIG
+    orbiflex schema [-o FILE.json]
     orbiflex study NAME [--out DIR] [--orbits N]
     orbiflex study --list
     orbiflex sweep SPEC.yaml [--out DIR] [--workers N | --scheduler ADDRESS | --serial] [--no-progress]
@@ -24,9 +25,11 @@
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -127,6 +130,10 @@ def _parser():
     equilibrium = commands.add_parser("equilibrium", help="find the equilibrium attitude and deflections")
     equilibrium.add_argument("config", metavar="CONFIG", help="a .yaml configuration or an .fmu file")
     equilibrium.set_defaults(command=_equilibrium)
+
+    schema = commands.add_parser("schema", help="print the configuration's JSON Schema (for an editor's YAML support)")
+    schema.add_argument("-o", "--output", metavar="FILE.json", help="write it to this file instead")
+    schema.set_defaults(command=_schema)
 
     study = commands.add_parser("study", help="rerun a thesis study: figures and a comparison table in DIR/NAME/")
     selection = study.add_mutually_exclusive_group(required=True)
@@ -275,6 +282,18 @@ def _sweep(arguments):
     if report.failed:
         raise SweepError(f"{len(report.failed)} of {len(report.rows)} point(s) failed (see {report.table}); "
                          "rerun to retry them")
+
+
+def _schema(arguments):
+    """``orbiflex schema``: the JSON Schema of a configuration file, from the typed model."""
+    from .config import Spacecraft
+
+    text = json.dumps(Spacecraft.json_schema(), indent=2, ensure_ascii=False) + "\n"
+    if arguments.output is None:
+        sys.stdout.write(text)
+    else:
+        Path(arguments.output).write_text(text, encoding="utf-8")
+        print(f"wrote {arguments.output}")
 
 
 def _study(arguments):
