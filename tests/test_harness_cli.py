@@ -19,9 +19,9 @@ import pytest
 from orbiflex.cli import main
 from orbiflex.errors import OrbiflexError, SimulationError
 from orbiflex.fmu.info import describe
-from orbiflex.simulation.plots import plot_response
 from orbiflex.fmu.model_description import continuous_state_names, load_model_description, output_names, variable_units
 from orbiflex.simulation import parse_assignments, result_to_csv, simulate
+from orbiflex.simulation.plots import plot_response
 
 REPO = Path(__file__).resolve().parent.parent
 PERIOD = 5400.0  # s
@@ -364,3 +364,21 @@ def test_python_dash_m_orbiflex(fmu, tmp_path):
 
 def test_every_error_is_an_orbiflex_error():
     assert issubclass(SimulationError, OrbiflexError)
+
+
+def test_build_from_a_spacecraft_variant(tmp_path):
+    """orbiflex.build takes a validated Spacecraft: its change reaches the FMU, its YAML ships in resources/."""
+    import zipfile
+
+    import orbiflex
+    from orbiflex.config import Spacecraft
+    from orbiflex.fmu.model_description import start_value
+
+    craft = Spacecraft.from_yaml(REPO / "configs" / "insat2.yaml").with_body("solar_array", frequency=0.1)
+    fmu = orbiflex.build(craft, tmp_path / "soft.fmu")
+    description = load_model_description(fmu)
+    assert start_value(description, "solar_array.frequency") == pytest.approx(0.1)
+    with zipfile.ZipFile(fmu) as archive:
+        shipped = archive.read("resources/insat2.yaml").decode("utf-8")
+    (tmp_path / "shipped.yaml").write_text(shipped, encoding="utf-8")
+    assert Spacecraft.from_yaml(tmp_path / "shipped.yaml") == craft

@@ -15,7 +15,8 @@ from orbiflex.config import load_config
 from orbiflex.fmu.model_description import load_model_description, output_names
 from orbiflex.simulation import simulate
 from orbiflex.studies import STUDIES, StudyError, run_study
-from orbiflex.studies.common import Comparison, StudyReport, load_config_dict, write_variant
+from orbiflex.errors import ConfigError
+from orbiflex.studies.common import Comparison, StudyReport, load_spacecraft, write_variant
 from orbiflex.studies.mss_slew import SLEW_CASES, TABLE_4_4, slew_variant
 from orbiflex.studies.pmc_microgravity import MICROGRAVITY_CASES, microgravity_variant
 
@@ -107,7 +108,7 @@ def test_a_report_writes_its_table_as_csv_and_markdown(tmp_path):
 
 
 def test_slew_variants_are_valid_configurations_with_the_intended_changes(tmp_path):
-    base = load_config_dict(studies.MSS_CONFIG)
+    base = load_spacecraft(studies.MSS_CONFIG)
     for case in SLEW_CASES:
         path = write_variant(slew_variant(base, case=case), case=case.slug, path=tmp_path / f"{case.slug}.yaml")
         cfg = load_config(path)
@@ -122,11 +123,11 @@ def test_slew_variants_are_valid_configurations_with_the_intended_changes(tmp_pa
         for link in (upper, lower):  # stiffness x2 is frequency x sqrt(2)
             assert link["frequency"] == pytest.approx(LINK_FREQUENCY * math.sqrt(case.stiffness_factor))
         assert cfg["pointing"] == {"tip": "lower_link", "base": "upper_link", "target": [0.0, 7.5, 7.5], "origin": "base"}
-    assert load_config_dict(studies.MSS_CONFIG) == base  # the variants are copies
+    assert load_spacecraft(studies.MSS_CONFIG) == base  # the variants are copies
 
 
 def test_pmc_variants_are_valid_configurations_with_the_intended_changes(tmp_path):
-    base = load_config_dict(studies.PMC_CONFIG)
+    base = load_spacecraft(studies.PMC_CONFIG)
     thermal = load_config(write_variant(studies.pmc_thermal_variant(base), case="thermal",
                                         path=tmp_path / "thermal.yaml"))
     assert thermal["thermal"] is True
@@ -148,17 +149,20 @@ def test_pmc_variants_are_valid_configurations_with_the_intended_changes(tmp_pat
 
 
 def test_variant_helpers_refuse_what_they_cannot_change(tmp_path):
-    base = load_config_dict(studies.MSS_CONFIG)
-    with pytest.raises(StudyError, match="no body 'elbow'"):
+    base = load_spacecraft(studies.MSS_CONFIG)
+    with pytest.raises(ConfigError, match="no body 'elbow'"):
         studies.with_attach(base, body="elbow", attach=[0, 0, 0])
     with pytest.raises(StudyError, match="no slew block"):
         studies.with_slew(base, body="upper_link", axis="z")
     with pytest.raises(StudyError, match="letters, digits"):
         write_variant(base, case="op-5min", path=tmp_path / "bad.yaml")
-    text_number = studies.with_attach(base, body="upper_link", attach=[0, 0, 0])
-    studies.find_body(text_number, "upper_link")["frequency"] = "3e-2"  # what yaml.safe_load makes of 3e-2
-    with pytest.raises(StudyError, match="must be a number"):
-        studies.with_stiffness_factor(text_number, bodies=["upper_link"], factor=2.0)
+    with pytest.raises(StudyError, match="stiffness factor must be > 0"):
+        studies.with_stiffness_factor(base, bodies=["upper_link"], factor=0.0)
+    with pytest.raises(StudyError, match="station has no stiffness"):
+        studies.with_stiffness_factor(base, bodies=["station"], factor=2.0)
+    # a variant is validated: what yaml.safe_load makes of 3e-2 (a string) cannot get in
+    with pytest.raises(ConfigError, match=r"upper_link\.frequency must be a number \(got '3e-2'\)"):
+        base.with_body("upper_link", frequency="3e-2")
 
 
 # --------------------------------------------------------------------------
@@ -173,7 +177,7 @@ def slew_fmus(tmp_path_factory):
     """FMUs of the 5-minute OP and IP cases; skips naming the outputs the core does not provide yet."""
     directory = tmp_path_factory.mktemp("mss_slew")
     workspace = studies.StudyWorkspace(name="test", directory=directory)
-    base = load_config_dict(studies.MSS_CONFIG)
+    base = load_spacecraft(studies.MSS_CONFIG)
     fmus = {case.maneuver: workspace.build(slew_variant(base, case=case), case=case.slug)
             for case in SLEW_CASES if case.duration_minutes == 5.0 and case.stiffness_factor == 1}
     missing = [name for name in SLEW_OUTPUTS

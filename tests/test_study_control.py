@@ -19,7 +19,7 @@ from orbiflex.control.closed_loop import simulate_closed_loop
 from orbiflex.control.designs import flt_controller, gains_from_orbit_units, qolc_controller
 from orbiflex.fmu import PlantFunction
 from orbiflex.studies import STUDIES, run_study
-from orbiflex.studies.common import MSS_CONFIG, find_body, load_config_dict, write_variant
+from orbiflex.studies.common import MSS_CONFIG, load_spacecraft, write_variant
 from orbiflex.studies.insat2_flt import INSAT2_CONFIG, rigid_appendages
 from orbiflex.studies.mss_control import MSS_CONTROL_CASES, MSS_GAINS, TABLE_5_3
 from orbiflex.studies.mss_slew import slew_variant
@@ -212,7 +212,7 @@ def test_qolc_regulator_departs_from_the_closed_form_but_stays_bounded():
 def test_rigid_appendages_keep_the_undeformed_mass_distribution(tmp_path):
     """Rigid array and boom: the same composite inertia about the system c.m. as the flexible
     spacecraft undeformed (both from the FMUs, ~1e-9), and no modal states left."""
-    base = load_config_dict(INSAT2_CONFIG)
+    base = load_spacecraft(INSAT2_CONFIG)
     rigid = write_variant(rigid_appendages(base), case="rigid", path=tmp_path / "rigid.yaml")
     with PlantFunction(build_fmu(rigid, tmp_path / "rigid.fmu")) as plant:
         assert plant.state_names == [*ANGLES, *RATES]
@@ -236,13 +236,13 @@ def test_mss_half_way_control_reproduces_the_attitude_and_yaw_torque_of_fig_5_16
     The attitude is the slew's excitation decaying under the (slow, K_p = 1) controller."""
     case = MSS_CONTROL_CASES[0]
     assert case.slug == "op_5min_halfway" and case.switch_on == "half-way"
-    data = slew_variant(load_config_dict(MSS_CONFIG), case=case.slew)
-    slew = find_body(data, "lower_link")["slew"]
-    assert (slew["axis"], slew["duration"]) == ("y", 300.0)
+    data = slew_variant(load_spacecraft(MSS_CONFIG), case=case.slew)
+    slew = data.body("lower_link").slew
+    assert (slew.axis, slew.duration) == ("y", 300.0)
     fmu = build_fmu(write_variant(data, case="c", path=tmp_path / "c.yaml"), tmp_path / "c.fmu")
-    n = 2 * math.pi / data["orbit"]["period"]
+    n = 2 * math.pi / data.orbit.period
     kp, kv = gains_from_orbit_units(*MSS_GAINS, n)
-    t_end = 0.25 * data["orbit"]["period"]
+    t_end = 0.25 * data.orbit.period
     run = simulate_closed_loop(fmu, flt_controller(kp=kp, kv=kv, switch_on_time=150.0), t_end=t_end, rtol=1e-9,
                                max_step=1.0)
     free = simulate_closed_loop(fmu, lambda t, x, plant: {}, t_end=t_end, rtol=1e-9, max_step=1.0)

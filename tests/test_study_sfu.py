@@ -15,7 +15,7 @@ from orbiflex.errors import ConfigError, SimulationError
 from orbiflex.fmu.model_description import load_model_description, output_names
 from orbiflex.simulation import simulate
 from orbiflex.studies import STUDIES, StudyError, run_study
-from orbiflex.studies.common import load_config_dict, write_variant
+from orbiflex.studies.common import load_spacecraft, write_variant
 from orbiflex.studies.sfu_deploy import (LENGTH_OUTPUT, OOP_ROTATION_DEG, PEDALS, SFU_CONFIG, TABLE_4_6, THESIS_QUOTES,
                                 CaseRun, SfuCase, SfuReport, StabilityRow, rotated_unit, sfu_variant)
 
@@ -93,16 +93,16 @@ def test_the_study_is_registered():
 
 
 def test_the_oop_rotation_puts_the_pedals_along_the_orbit_normal():
-    base = load_config_dict(SFU_CONFIG)
+    base = load_spacecraft(SFU_CONFIG)
     rolled = rotated_unit(base, angle_deg=OOP_ROTATION_DEG)
-    assert np.allclose(rolled["bodies"][0]["inertia"], np.diag([4410.0, 7524.0, 5764.0]))
+    assert np.allclose(rolled.bodies[0].inertia, np.diag([4410.0, 7524.0, 5764.0]))
     for pedal, axis in (("sap_1", [1.0, 0.0, 0.0]), ("sap_2", [-1.0, 0.0, 0.0])):
-        ip, oop = body(base, pedal), body(rolled, pedal)
-        assert np.allclose(_rotation(ip["orientation"])[:, 0], [0.0, math.copysign(1.0, ip["attach"][1]), 0.0])
-        assert np.allclose(_rotation(oop["orientation"])[:, 0], axis)           # length along +-X_c
-        assert np.allclose(_rotation(oop["orientation"])[:, 2], [0.0, 0.0, 1.0])  # deflection along Z_c
-        assert np.allclose(oop["attach"], 2.45 * np.array(axis))
-    assert load_config_dict(SFU_CONFIG) == base  # a copy
+        ip, oop = base.body(pedal), rolled.body(pedal)
+        assert np.allclose(_rotation(ip.orientation)[:, 0], [0.0, math.copysign(1.0, ip.attach[1]), 0.0])
+        assert np.allclose(_rotation(oop.orientation)[:, 0], axis)           # length along +-X_c
+        assert np.allclose(_rotation(oop.orientation)[:, 2], [0.0, 0.0, 1.0])  # deflection along Z_c
+        assert np.allclose(oop.attach, 2.45 * np.array(axis))
+    assert load_spacecraft(SFU_CONFIG) == base  # a copy
 
 
 def test_orientation_angles_invert_eq_2_30a():
@@ -112,11 +112,11 @@ def test_orientation_angles_invert_eq_2_30a():
 
 
 def test_variants_set_the_pedal_lengths_of_each_case():
-    base = load_config_dict(SFU_CONFIG)
+    base = load_spacecraft(SFU_CONFIG)
     for case in TABLE_4_6:
         data = sfu_variant(base, case=case)
         for pedal in PEDALS:
-            deploy = body(data, pedal)["deploy"]
+            deploy = data.body(pedal).deploy.model_dump()
             moving = case.pedals == "both" or pedal == "sap_2"
             if not moving:
                 expected = (STOWED, STOWED)
@@ -132,7 +132,7 @@ def test_variant_configurations_load(tmp_path):
     reason = _deploy_unsupported()
     if reason:
         pytest.skip(reason)
-    base = load_config_dict(SFU_CONFIG)
+    base = load_spacecraft(SFU_CONFIG)
     for case in TABLE_4_6:
         cfg = load_config(write_variant(sfu_variant(base, case=case), case=case.slug,
                                         path=tmp_path / f"{case.slug}.yaml"))
@@ -144,7 +144,7 @@ def test_variant_configurations_load(tmp_path):
 def test_the_table_4_5_frequencies_fit_a_constant_plate_rigidity():
     # f ~ 1/l^2 for a cantilever plate of constant D and mass per area: 0.185 Hz at 9.7 m -> 1.934 Hz at 3 m.
     assert 0.185 * (DEPLOYED / STOWED) ** 2 == pytest.approx(1.934, abs=5e-4)
-    assert body(load_config_dict(SFU_CONFIG), "sap_1")["frequency"] == 0.185
+    assert load_spacecraft(SFU_CONFIG).body("sap_1").frequency == 0.185
 
 
 # --------------------------------------------------------------------------
@@ -226,7 +226,7 @@ def test_in_plane_deployment_excites_pitch_only_and_lengthens_the_pedals(tmp_pat
     from orbiflex.fmu import build_fmu
 
     case = TABLE_4_6[0]
-    config = write_variant(sfu_variant(load_config_dict(SFU_CONFIG), case=case), case=case.slug,
+    config = write_variant(sfu_variant(load_spacecraft(SFU_CONFIG), case=case), case=case.slug,
                            path=tmp_path / "case.yaml")
     fmu = build_fmu(config, tmp_path / "case.fmu")
     outputs = set(output_names(load_model_description(fmu)))
@@ -248,14 +248,14 @@ def test_in_plane_deployment_excites_pitch_only_and_lengthens_the_pedals(tmp_pat
 
 
 def test_oop_main_body_option_rolls_or_keeps_the_main_body_inertia():
-    base = load_config_dict(SFU_CONFIG)
+    base = load_spacecraft(SFU_CONFIG)
     case = next(case for case in TABLE_4_6 if case.direction == "OOP")
     kept = sfu_variant(base, case=case)
     rolled = sfu_variant(base, case=case, oop_main_body="rolled", deployment_model="thesis_appendage")
-    assert np.allclose(kept["bodies"][0]["inertia"], np.diag([7524.0, 4410.0, 5764.0]))
-    assert np.allclose(rolled["bodies"][0]["inertia"], np.diag([4410.0, 7524.0, 5764.0]))
-    assert rolled["deployment_model"] == "thesis_appendage"
-    assert [b["attach"] for b in kept["bodies"][1:]] == [b["attach"] for b in rolled["bodies"][1:]]
+    assert np.allclose(kept.bodies[0].inertia, np.diag([7524.0, 4410.0, 5764.0]))
+    assert np.allclose(rolled.bodies[0].inertia, np.diag([4410.0, 7524.0, 5764.0]))
+    assert rolled.deployment_model == "thesis_appendage"
+    assert [b.attach for b in kept.bodies[1:]] == [b.attach for b in rolled.bodies[1:]]
     with pytest.raises(StudyError, match="oop_main_body must be one of"):
         sfu_variant(base, case=case, oop_main_body="yawed")
     assert STUDIES["sfu-deploy-appendage"] is study_sfu.sfu_deploy_appendage
@@ -264,7 +264,7 @@ def test_oop_main_body_option_rolls_or_keeps_the_main_body_inertia():
 def _oop_pitch_deg(tmp_path, case, **variant):
     from orbiflex.fmu import build_fmu
 
-    config = write_variant(sfu_variant(load_config_dict(SFU_CONFIG), case=case, **variant), case=case.slug,
+    config = write_variant(sfu_variant(load_spacecraft(SFU_CONFIG), case=case, **variant), case=case.slug,
                            path=tmp_path / f"{case.slug}.yaml")
     fmu = build_fmu(config, tmp_path / f"{case.slug}.fmu")
     result = simulate(fmu, orbits=0.5, outputs=["pitch", "roll", "yaw"], output_interval=5.0, progress=False)

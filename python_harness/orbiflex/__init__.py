@@ -18,6 +18,7 @@ _PUBLIC = {
     "simulate": (".simulation.simulate", "simulate"),
     "simulate_closed_loop": (".control.closed_loop", "simulate_closed_loop"),
     "PlantFunction": (".fmu.plant", "PlantFunction"),
+    "Spacecraft": (".config.model", "Spacecraft"),
 }
 
 

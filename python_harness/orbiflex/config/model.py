@@ -16,10 +16,12 @@ import math
 from typing import Annotated, ClassVar, Literal, Optional, Union, get_args
 
 import numpy as np
+import yaml
 from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, \
     model_validator
 from pydantic_core import PydanticCustomError
 
+from ..errors import ConfigError
 from .reading import configuration_error, parse_config_text, read_config_text
 from .fields import (Flag, Fraction, Name, NonNegative, Number, Positive, Text, Vector, check_choice, check_integer,
                      check_number, check_string, check_vector, choice_type, describe, invalid, nearest_hint,
@@ -170,7 +172,7 @@ class Slew(Block):
                        BeforeValidator(_slew_profile)]
     angle: Number = Field(None, description="deg, the total slew A")
     duration: Positive = Field(None, description="s, the slewing period T")
-    start: NonNegative = Field(None, description="s, when the sine ramp starts")
+    start: NonNegative = Field(0.0, description="s, when the sine ramp starts")
     table: Annotated[list[list[float]], Field(None, description="rows [t s, angle deg]"),
                      BeforeValidator(_slew_table)]
 
@@ -192,7 +194,7 @@ class Slew(Block):
         if self.profile == "sine_ramp":
             # Eq. (4.4) with time for the true anomaly: mu = A [s - sin(2 pi s)/(2 pi)], s = (t - t0)/T in [0, 1].
             return {"axis": axis, "profile": self.profile, "angle": math.radians(self.angle),
-                    "duration": self.duration, "start": 0.0 if self.start is None else self.start, "table": None}
+                    "duration": self.duration, "start": self.start, "table": None}
         table = [[time, math.radians(angle)] for time, angle in self.table]
         return {"axis": axis, "profile": self.profile, "angle": table[-1][1], "duration": table[-1][0] - table[0][0],
                 "start": table[0][0], "table": table}
@@ -724,12 +726,20 @@ class Spacecraft(Block):
         text = read_config_text(path)
         return cls.from_data(parse_config_text(text, path), str(path), text=text)
 
+    def with_changes(self, **changes):
+        """A validated copy with top-level fields changed (``with_changes(thermal=True)``); blocks as mappings."""
+        return self.from_data({**self.model_dump(exclude_unset=True), **changes}, source=f"{self.name}, changed")
+
     def with_body(self, name, **changes):
         """A validated copy with fields of body ``name`` changed (``with_body("boom", length=30.0)``)."""
-        data = self.model_dump(exclude_unset=True)
-        index = [body.name for body in self.bodies].index(self.body(name).name)
-        data["bodies"][index].update(changes)
-        return self.from_data(data, source=f"{self.name} with {name} changed")
+        bodies = [{**body.model_dump(exclude_unset=True), **(changes if body is self.body(name) else {})}
+                  for body in self.bodies]
+        return self.from_data({**self.model_dump(exclude_unset=True), "bodies": bodies},
+                              source=f"{self.name}, {name} changed")
+
+    def to_yaml(self):
+        """The configuration as YAML, in the file's units (what :meth:`from_yaml` reads back)."""
+        return yaml.safe_dump(self.model_dump(exclude_unset=True), sort_keys=False)
 
     @classmethod
     def json_schema(cls):
@@ -741,7 +751,8 @@ class Spacecraft(Block):
         for body in self.bodies:
             if body.name == name:
                 return body
-        raise KeyError(f"{self.name} has no body {name!r} (bodies: {', '.join(body.name for body in self.bodies)})")
+        raise ConfigError(f"has no body {name!r} (bodies: {', '.join(body.name for body in self.bodies)})",
+                          path=self.name)
 
 
 def _check_body_name(value, names, *at):

@@ -14,7 +14,7 @@ import tempfile
 import zipfile
 from pathlib import Path
 
-from ..config import load_config, write_normalized_json
+from ..config import Spacecraft, write_normalized_json
 from ..errors import BuildError
 
 #: The repository root (python_harness/orbiflex/build.py -> repo).
@@ -68,14 +68,15 @@ def variable_table(resources: Path) -> dict:
     return json.loads(proc.stdout)
 
 
-def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None = None, *,
+def build_fmu(config_path: str | os.PathLike | Spacecraft, output: str | os.PathLike | None = None, *,
               controller: dict | None = None) -> Path:
-    """Build ``OUTPUT`` (default ``build/fmus/<name>.fmu``) from a YAML configuration.
+    """Build ``OUTPUT`` (default ``build/fmus/<name>.fmu``) from a YAML configuration or a Spacecraft.
 
     Parameters
     ----------
-    config_path : path-like
-        A spacecraft YAML file in the format of DESIGN §3.
+    config_path : path-like or Spacecraft
+        A spacecraft YAML file in the format of DESIGN §3, or the validated model of one
+        (``orbiflex.build(Spacecraft.from_yaml(path).with_body("boom", length=30.0), "x.fmu")``).
     output : path-like, optional
         Where to write the FMU.
     controller : dict, optional
@@ -89,8 +90,10 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
         The written FMU. An existing file is replaced only once the new FMU
         is complete, so a failed build leaves it intact.
     """
-    cfg = load_config(config_path)
-    output = Path(output) if output else REPO / "build" / "fmus" / f"{Path(config_path).stem}.fmu"
+    spacecraft = config_path if isinstance(config_path, Spacecraft) else Spacecraft.from_yaml(config_path)
+    source = Path(f"{spacecraft.name}.yaml" if isinstance(config_path, Spacecraft) else config_path)
+    cfg = spacecraft.to_core()
+    output = Path(output) if output else REPO / "build" / "fmus" / f"{source.stem}.fmu"
     output.parent.mkdir(parents=True, exist_ok=True)
     library = core_binary("orbiflex.so")
     with tempfile.TemporaryDirectory() as tmp:
@@ -101,7 +104,7 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
         try:
             xml = render(variable_table(resources))
         except BuildError as error:
-            what = f"{config_path}" + (f" ({controller['type']} controller)" if controller is not None else "")
+            what = f"{source}" + (f" ({controller['type']} controller)" if controller is not None else "")
             raise BuildError(f"{what}: {error}") from None
         partial = output.with_suffix(".fmu.partial")
         with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
@@ -109,6 +112,7 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
             z.write(library, "binaries/linux64/orbiflex.so")
             for resource in sorted(resources.iterdir()):
                 z.write(resource, "resources/" + resource.name)
-            z.write(config_path, "resources/" + Path(config_path).name)
+            z.writestr("resources/" + source.name, spacecraft.to_yaml() if isinstance(config_path, Spacecraft)
+                       else source.read_bytes())
         partial.replace(output)
     return output

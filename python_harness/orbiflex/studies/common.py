@@ -4,7 +4,7 @@ A study takes a shipped configuration, makes its variants (the thesis's cases), 
 simulates each one, draws the thesis's panels and compares orbiflex's numbers with the thesis's.
 :func:`orbiflex.studies.run_study` (or ``orbiflex study NAME``) writes, for a study ``NAME``::
 
-    OUT/NAME/configs/<case>.yaml   the variant configurations (validated with load_config)
+    OUT/NAME/configs/<case>.yaml   the variant configurations
     OUT/NAME/fmus/<case>.fmu       their FMUs (build_fmu)
     OUT/NAME/runs/<case>.csv       the recorded time histories (result_to_csv)
     OUT/NAME/figures/<case>.png    the thesis's panels
@@ -12,13 +12,13 @@ simulates each one, draws the thesis's panels and compares orbiflex's numbers wi
                                    thesis value, deviation %, thesis source); the Markdown
                                    table, with its notes, is also printed to stdout
 
-Variants are plain data: a configuration file read with ``read_config_data``, changed by the
-``with_*`` functions (each returns a modified deep copy) and written by :func:`write_variant`.
+Variants are :class:`~orbiflex.config.Spacecraft` models: a configuration file read with
+:func:`load_spacecraft`, changed by the ``with_*`` functions (each returns a validated copy) and
+written by :func:`write_variant`.
 """
 
 from __future__ import annotations
 
-import copy
 import csv
 import math
 import re
@@ -27,12 +27,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
 from tqdm import tqdm
 
 from ..control.closed_loop import simulate_closed_loop
 from ..fmu.build import REPO, build_fmu
-from ..config import load_config, read_config_data
+from ..config import FLEXIBLE_KINDS, Spacecraft
 from ..errors import OrbiflexError
 from ..simulation.plots import ATTITUDE_NAMES
 from ..simulation.simulate import markdown_cell, result_to_csv, simulate
@@ -46,8 +45,7 @@ __all__ = [
     "StudyError",
     "StudyReport",
     "StudyWorkspace",
-    "find_body",
-    "load_config_dict",
+    "load_spacecraft",
     "pmc_eccentric_variant",
     "pmc_thermal_variant",
     "with_attach",
@@ -59,6 +57,7 @@ __all__ = [
     "with_thermal",
     "thesis_study",
     "write_variant",
+    "case_variant",
 ]
 
 MSS_CONFIG = REPO / "configs" / "mss.yaml"
@@ -184,77 +183,37 @@ class StudyReport:
 # Variant configurations
 
 
-def load_config_dict(path):
-    """A configuration file as plain YAML data, to be changed into variants.
-
-    Parameters
-    ----------
-    path : str or os.PathLike
-        A configuration in the format of DESIGN §3.
-
-    Returns
-    -------
-    dict
-        The file's data as the configuration loader reads it (degrees, as in the file).
-
-    Raises
-    ------
-    ConfigError
-        The file cannot be read or is not YAML.
-    StudyError
-        The file does not hold a mapping.
-    """
-    data = read_config_data(path)
-    if not isinstance(data, dict) or not isinstance(data.get("bodies"), list):
-        raise StudyError(f"{path}: expected a configuration mapping with a list of bodies")
-    return data
+def load_spacecraft(path):
+    """A configuration file as a :class:`~orbiflex.config.Spacecraft`, to be changed into variants."""
+    return Spacecraft.from_yaml(path)
 
 
-def find_body(data, name):
-    """The body called ``name`` in configuration data (the dict itself, not a copy).
-
-    Raises
-    ------
-    StudyError
-        There is no such body; the message lists the bodies.
-    """
-    for body in data["bodies"]:
-        if body.get("name") == name:
-            return body
-    names = [body.get("name") for body in data["bodies"]]
-    raise StudyError(f"configuration {data.get('name')!r} has no body {name!r} (bodies: {', '.join(map(str, names))})")
-
-
-def with_block(data, *, body, block, **changes):
-    """A copy of ``data`` with keys of ``body``'s existing ``block`` (``slew``, ``deploy`` ...) changed.
+def with_block(craft, *, body, block, **changes):
+    """``craft`` with keys of ``body``'s existing ``block`` (``slew``, ``deploy`` ...) changed.
 
     Raises
     ------
     StudyError
         The body has no such block to change.
     """
-    variant = copy.deepcopy(data)
-    entry = find_body(variant, body)
-    if not isinstance(entry.get(block), dict):
-        raise StudyError(f"{body} has no {block} block to change (got {entry.get(block)!r})")
-    entry[block].update(changes)
-    return variant
+    current = getattr(craft.body(body), block, None)
+    if current is None:
+        raise StudyError(f"{body} has no {block} block to change")
+    return craft.with_body(body, **{block: {**current.model_dump(exclude_unset=True), **changes}})
 
 
-def with_slew(data, *, body, **changes):
-    """A copy of ``data`` with keys of ``body``'s ``slew`` block changed (``axis=``, ``duration=`` ...)."""
-    return with_block(data, body=body, block="slew", **changes)
+def with_slew(craft, *, body, **changes):
+    """``craft`` with keys of ``body``'s ``slew`` block changed (``axis=``, ``duration=`` ...)."""
+    return with_block(craft, body=body, block="slew", **changes)
 
 
-def with_attach(data, *, body, attach):
-    """A copy of ``data`` with ``body`` attached at ``attach`` [m] in its parent's frame."""
-    variant = copy.deepcopy(data)
-    find_body(variant, body)["attach"] = [float(coordinate) for coordinate in attach]
-    return variant
+def with_attach(craft, *, body, attach):
+    """``craft`` with ``body`` attached at ``attach`` [m] in its parent's frame."""
+    return craft.with_body(body, attach=[float(coordinate) for coordinate in attach])
 
 
-def with_stiffness_factor(data, *, bodies, factor):
-    """A copy of ``data`` with the bending stiffness of ``bodies`` multiplied by ``factor``.
+def with_stiffness_factor(craft, *, bodies, factor):
+    """``craft`` with the bending stiffness of ``bodies`` multiplied by ``factor``.
 
     A body given by its first frequency gets ``frequency * sqrt(factor)`` (frequency goes with
     the square root of the stiffness); one given by ``EI`` (beam) or ``D`` (plate) gets it times
@@ -262,55 +221,45 @@ def with_stiffness_factor(data, *, bodies, factor):
     """
     if not factor > 0:
         raise StudyError(f"stiffness factor must be > 0 (got {factor!r})")
-    variant = copy.deepcopy(data)
     for name in bodies:
-        entry = find_body(variant, name)
-        if "frequency" in entry:
-            entry["frequency"] = _number(entry["frequency"], field=f"{name}.frequency") * math.sqrt(factor)
-        elif "EI" in entry:
-            rigidity = entry["EI"]
-            entry["EI"] = ([_number(value, field=f"{name}.EI") * factor for value in rigidity]
-                           if isinstance(rigidity, list) else _number(rigidity, field=f"{name}.EI") * factor)
-        elif "D" in entry:
-            entry["D"] = _number(entry["D"], field=f"{name}.D") * factor
-        else:
+        entry = craft.body(name)
+        if entry.kind not in FLEXIBLE_KINDS:
             raise StudyError(f"{name} has no stiffness (frequency, EI or D) to scale")
-    return variant
+        if entry.frequency is not None:
+            craft = craft.with_body(name, frequency=entry.frequency * math.sqrt(factor))
+        elif entry.kind == "beam":
+            craft = craft.with_body(name, EI=np.multiply(entry.EI, factor).tolist())
+        else:
+            craft = craft.with_body(name, D=entry.D * factor)
+    return craft
 
 
-def with_initial(data, *, body, values):
-    """A copy of ``data`` with initial modal coordinates of ``body`` set (``{"P1": 0.01}``, m and m/s)."""
-    variant = copy.deepcopy(data)
-    entry = find_body(variant, body)
-    entry["initial"] = {**(entry.get("initial") or {}), **{key: float(value) for key, value in values.items()}}
-    return variant
+def with_initial(craft, *, body, values):
+    """``craft`` with initial modal coordinates of ``body`` set (``{"P1": 0.01}``, m and m/s)."""
+    return craft.with_body(body, initial={**craft.body(body).initial, **values})
 
 
-def with_thermal(data, *, bodies, ratio):
-    """A copy of ``data`` with thermal deformation on: the global switch and ``L* = ratio`` on ``bodies``."""
-    variant = copy.deepcopy(data)
-    variant["thermal"] = True
+def with_thermal(craft, *, bodies, ratio):
+    """``craft`` with thermal deformation on: the global switch and ``L* = ratio`` on ``bodies``."""
     for name in bodies:
-        find_body(variant, name)["thermal"] = {"ratio": float(ratio)}
-    return variant
+        craft = craft.with_body(name, thermal={"ratio": float(ratio)})
+    return craft.with_changes(thermal=True)
 
 
-def with_orbit(data, **changes):
-    """A copy of ``data`` with orbit keys changed (``eccentricity=0.02`` ...)."""
-    variant = copy.deepcopy(data)
-    variant["orbit"] = {**variant["orbit"], **changes}
-    return variant
+def with_orbit(craft, **changes):
+    """``craft`` with orbit keys changed (``eccentricity=0.02`` ...)."""
+    return craft.with_changes(orbit={**craft.orbit.model_dump(exclude_unset=True), **changes})
 
 
-def write_variant(data, *, case, path, comment=""):
-    """Write a variant configuration and check that it is valid.
+def write_variant(craft, *, case, path, comment=""):
+    """Write a variant configuration as YAML, its model named ``<name>_<case>``.
 
     Parameters
     ----------
-    data : dict
-        The configuration data (as from :func:`load_config_dict` and the ``with_*`` functions).
+    craft : Spacecraft
+        The variant (from :func:`load_spacecraft` and the ``with_*`` functions).
     case : str
-        The case name (letters, digits, ``_``); the variant's model name is ``<name>_<case>``.
+        The case name (letters, digits, ``_``).
     path : str or os.PathLike
         The YAML file to write; missing parent directories are created.
     comment : str, optional
@@ -325,26 +274,25 @@ def write_variant(data, *, case, path, comment=""):
     ------
     StudyError
         ``case`` is not usable in a model name.
-    ConfigError
-        The variant is not a valid configuration (the message names the field).
     """
-    if not _CASE_NAME.match(case):
-        raise StudyError(f"case name must consist of letters, digits and '_' (got {case!r})")
-    variant = copy.deepcopy(data)
-    variant["name"] = f"{data['name']}_{case}"
     destination = Path(path)
     destination.parent.mkdir(parents=True, exist_ok=True)
     header = f"# {comment}\n" if comment else ""
-    destination.write_text(header + yaml.safe_dump(variant, sort_keys=False), encoding="utf-8")
-    load_config(destination)
+    destination.write_text(header + case_variant(craft, case=case).to_yaml(), encoding="utf-8")
     return destination
 
 
-def _number(value, *, field):
-    """``value`` as a float, refusing what is not a number."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise StudyError(f"{field} must be a number to compute with (got {value!r})")
-    return float(value)
+def case_variant(craft, *, case):
+    """``craft`` with its model named ``<name>_<case>``.
+
+    Raises
+    ------
+    StudyError
+        ``case`` is not usable in a model name (letters, digits, ``_``).
+    """
+    if not _CASE_NAME.match(case):
+        raise StudyError(f"case name must consist of letters, digits and '_' (got {case!r})")
+    return craft.with_changes(name=f"{craft.name}_{case}")
 
 
 # --------------------------------------------------------------------------
@@ -367,12 +315,12 @@ class StudyWorkspace:
         self.directory = Path(directory)
         self.figures = []
 
-    def build(self, data, *, case, comment=""):
-        """Write ``configs/<case>.yaml`` and build ``fmus/<case>.fmu``; return the FMU."""
-        config = write_variant(data, case=case, path=self.directory / "configs" / f"{case}.yaml", comment=comment)
-        return build_fmu(config, self.directory / "fmus" / f"{case}.fmu")
+    def build(self, craft, *, case, comment=""):
+        """Write ``configs/<case>.yaml`` and build ``fmus/<case>.fmu`` from the spacecraft; return the FMU."""
+        write_variant(craft, case=case, path=self.directory / "configs" / f"{case}.yaml", comment=comment)
+        return build_fmu(case_variant(craft, case=case), self.directory / "fmus" / f"{case}.fmu")
 
-    def run(self, data, *, case, orbits, outputs, output_interval, comment=""):
+    def run(self, craft, *, case, orbits, outputs, output_interval, comment=""):
         """Build a case, simulate it for ``orbits`` with a progress bar, and write ``runs/<case>.csv``.
 
         Returns
@@ -380,7 +328,7 @@ class StudyWorkspace:
         fmpy.simulation.SimulationResult
             The recorded ``outputs`` (an unknown name is a SimulationError naming the closest ones).
         """
-        fmu = self.build(data, case=case, comment=comment)
+        fmu = self.build(craft, case=case, comment=comment)
         print(f"{self.name}: {case}: {orbits:g} orbit(s)", file=sys.stderr, flush=True)
         result = simulate(fmu, orbits=orbits, outputs=outputs, output_interval=output_interval, progress=True)
         result_to_csv(result, self.directory / "runs" / f"{case}.csv")
@@ -519,19 +467,19 @@ def pmc_eccentric_variant(base):
     return with_orbit(base, eccentricity=PMC_ECCENTRICITY)
 
 
-def _flexible_names(data):
-    """Names of the beams and plates of configuration data."""
-    return [body["name"] for body in data["bodies"] if body["kind"] in ("beam", "plate")]
+def _flexible_names(craft):
+    """Names of the beams and plates of a spacecraft."""
+    return [body.name for body in craft.bodies if body.kind in FLEXIBLE_KINDS]
 
 
-def _tip_outputs(data):
+def _tip_outputs(craft):
     """Tip-deflection outputs of every flexible body (beams: tip_y, tip_z; plates: tip)."""
     names = []
-    for body in data["bodies"]:
-        if body["kind"] == "beam":
-            names += [f"{body['name']}.tip_y", f"{body['name']}.tip_z"]
-        elif body["kind"] == "plate":
-            names.append(f"{body['name']}.tip")
+    for body in craft.bodies:
+        if body.kind == "beam":
+            names += [f"{body.name}.tip_y", f"{body.name}.tip_z"]
+        elif body.kind == "plate":
+            names.append(f"{body.name}.tip")
     return names
 
 
@@ -576,9 +524,9 @@ def thesis_study(name, description):
 # Closed-loop runs (the chapter-5 studies)
 
 
-def _orbital_rate(data):
-    """Mean motion n = 2 pi / P [rad/s] of configuration data."""
-    return 2.0 * math.pi / float(data["orbit"]["period"])
+def _orbital_rate(craft):
+    """Mean motion n = 2 pi / P [rad/s] of a spacecraft's orbit."""
+    return 2.0 * math.pi / craft.orbit.period
 
 
 def _closed_loop(workspace, fmu, *, case, period, controller, orbits, record, max_step=None):

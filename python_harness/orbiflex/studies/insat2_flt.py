@@ -15,7 +15,6 @@ responses of Figs. 5-2, 5-6, 5-9, 5-12 and 5-13 over half an orbit.
 
 from __future__ import annotations
 
-import copy
 import math
 import sys
 from contextlib import closing
@@ -24,12 +23,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..fmu.build import REPO
+from ..config import FLEXIBLE_KINDS, Spacecraft
 from ..control.designs import ATTITUDE_INPUTS, flt_controller, gains_from_orbit_units, qolc_controller
 from ..simulation.plots import ATTITUDE_NAMES
 from ..simulation.simulate import result_to_csv, simulate
 from .common import (_CENTIMETRES_PER_METRE, Comparison, Curve, Panel, StudyError, _closed_loop, _figure,
                      _libration_panel, _max_abs, _orbital_rate, _orbits, _series, _signed_peak,
-                     _value_at_orbit, load_config_dict, thesis_study, with_stiffness_factor)
+                     _value_at_orbit, load_spacecraft, thesis_study, with_stiffness_factor)
 
 __all__ = [
     "GAIN_SETS",
@@ -127,8 +127,8 @@ ERRORS_AT_ERROR_ORBIT = {"rigid": (0.11, 0.04, 0.01), "rigid_rates": (0.009, 0.0
 RATE_CASE_PEAKS_DEG = (0.04, 0.03, 0.02)
 
 
-def rigid_appendages(data):
-    """A copy of configuration data with every beam and plate appendage made rigid (Table 5-2's "rigid array & boom").
+def rigid_appendages(craft):
+    """``craft`` with every beam and plate appendage made rigid (Table 5-2's "rigid array & boom").
 
     Each becomes a rigid body of the same mass, parent, attachment and orientation, with the
     uniform member's inertia about its own centre of mass at mid-length: for a plate of length l
@@ -141,22 +141,20 @@ def rigid_appendages(data):
     StudyError
         A flexible body is the central body, or is deployed or slewed (nothing rigid stands for it).
     """
-    variant = copy.deepcopy(data)
-    for index, body in enumerate(variant["bodies"]):
-        if body["kind"] not in ("beam", "plate"):
+    bodies = []
+    for index, body in enumerate(craft.bodies):
+        if body.kind not in FLEXIBLE_KINDS:
+            bodies.append(body.model_dump(exclude_unset=True))
             continue
-        if index == 0 or "deploy" in body or "slew" in body:
-            raise StudyError(f"{body['name']}: only fixed flexible appendages can be made rigid")
-        mass, length = float(body["mass"]), float(body["length"])
-        width = float(body["width"]) if body["kind"] == "plate" else 0.0
-        inertia = np.diag([width**2, length**2, length**2 + width**2]) * mass / 12.0
-        variant["bodies"][index] = {
-            "name": body["name"], "kind": "rigid", "parent": body["parent"], "mass": mass,
-            "inertia": inertia.tolist(), "cm": [length / 2.0, 0.0, 0.0],
-            "attach": body.get("attach", [0.0, 0.0, 0.0]), "orientation": body.get("orientation", [0.0, 0.0, 0.0])}
-    variant.pop("thermal", None)
-    variant.pop("thermal_strain", None)
-    return variant
+        if index == 0 or body.deploy is not None or body.slew is not None:
+            raise StudyError(f"{body.name}: only fixed flexible appendages can be made rigid")
+        width = body.width if body.kind == "plate" else 0.0
+        inertia = np.diag([width**2, body.length**2, body.length**2 + width**2]) * body.mass / 12.0
+        bodies.append({"name": body.name, "kind": "rigid", "parent": body.parent, "mass": body.mass,
+                       "inertia": inertia.tolist(), "cm": [body.length / 2.0, 0.0, 0.0], "attach": body.attach,
+                       "orientation": body.orientation})
+    data = craft.model_dump(exclude_unset=True, exclude={"thermal", "thermal_strain"})
+    return Spacecraft.from_data({**data, "bodies": bodies}, source=f"{craft.name}, appendages rigid")
 
 
 def _insat_variant(case, *, base, thermal_base):
@@ -174,12 +172,10 @@ def _insat_variant(case, *, base, thermal_base):
     return data
 
 
-def _with_attitude(data, *, angles_deg, rates_deg_s=0.0):
-    """A copy of ``data`` starting from the same pitch, roll and yaw [deg] and rates [deg/s]."""
-    variant = copy.deepcopy(data)
-    variant["initial"] = {**{angle: float(angles_deg) for angle in ATTITUDE_NAMES},
-                          **{rate: float(rates_deg_s) for rate in _ANGLE_RATES}}
-    return variant
+def _with_attitude(craft, *, angles_deg, rates_deg_s=0.0):
+    """``craft`` starting from the same pitch, roll and yaw [deg] and rates [deg/s]."""
+    return craft.with_changes(initial={**{angle: float(angles_deg) for angle in ATTITUDE_NAMES},
+                                       **{rate: float(rates_deg_s) for rate in _ANGLE_RATES}})
 
 
 # --------------------------------------------------------------------------
@@ -197,12 +193,12 @@ def insat2_flt(*, workspace, orbits):
     """Table 5-2 and Figs. 5-2 to 5-15: INSAT II controlled by the FLT from 1 deg (and unit-rate) errors."""
     control_orbits = INSAT_CONTROL_ORBITS if orbits is None else orbits
     open_loop_orbits = INSAT_OPEN_LOOP_ORBITS if orbits is None else orbits
-    base = load_config_dict(INSAT2_CONFIG)
-    thermal_base = load_config_dict(INSAT2_THERMAL_CONFIG)
+    base = load_spacecraft(INSAT2_CONFIG)
+    thermal_base = load_spacecraft(INSAT2_THERMAL_CONFIG)
     n = _orbital_rate(base)
-    period = float(base["orbit"]["period"])
-    e0 = math.radians(float(base["initial"]["pitch"]))
-    if any(float(base["initial"][angle]) != base["initial"]["pitch"] for angle in ATTITUDE_NAMES):
+    period = base.orbit.period
+    e0 = math.radians(base.initial.pitch)
+    if any(getattr(base.initial, angle) != base.initial.pitch for angle in ATTITUDE_NAMES):
         raise StudyError(f"{INSAT2_CONFIG.name}: the study needs the same initial angle in pitch, roll and yaw")
     comparisons = _insat_open_loop(workspace, base=base, thermal_base=thermal_base, orbits=open_loop_orbits)
     quasi_open = {}
@@ -370,7 +366,7 @@ def _insat_open_loop(workspace, *, base, thermal_base, orbits):
     rows = []
     results = {}
     for slug, (data, label) in cases.items():
-        flexible = any(body["kind"] in ("beam", "plate") for body in data["bodies"])
+        flexible = any(body.kind in FLEXIBLE_KINDS for body in data.bodies)
         tips = INSAT_TIPS if flexible else ()
         fmu = workspace.build(data, case=slug, comment=f"insat2-flt: uncontrolled, {label}")
         print(f"{workspace.name}: {slug}: {orbits:g} orbit(s)", file=sys.stderr, flush=True)

@@ -17,8 +17,8 @@ import numpy as np
 from ..control.designs import ATTITUDE_INPUTS, flt_controller, gains_from_orbit_units
 from ..simulation.plots import ATTITUDE_NAMES
 from .common import (_CENTIMETRES_PER_METRE, MSS_CONFIG, Comparison, Curve, Panel, _closed_loop, _figure, _libration_panel, _max_abs,
-                     _max_norm, _orbital_rate, _orbits, _series, _signed_peak, find_body,
-                     load_config_dict, thesis_study)
+                     _max_norm, _orbital_rate, _orbits, _series, _signed_peak,
+                     load_spacecraft, thesis_study)
 from .mss_slew import _LINK_TIPS, _POINTING_NAMES, LOWER_LINK, MEAN_POINTING_FRACTION, UPPER_LINK, SlewCase, slew_variant
 
 __all__ = ["MSS_CONTROL_CASES", "MSS_GAINS", "TABLE_5_3", "MssControlCase", "mss_control"]
@@ -101,8 +101,7 @@ TABLE_5_3 = {
 
 def _switch_on_time(case, slew):
     """When the controller is turned on [s]: the slew's start, or half its duration later (§5.5)."""
-    start = float(slew["start"])
-    return start + (0.5 * float(slew["duration"]) if case.switch_on == "half-way" else 0.0)
+    return slew.start + (0.5 * slew.duration if case.switch_on == "half-way" else 0.0)
 
 
 def _uncontrolled(t, x, plant):
@@ -115,8 +114,8 @@ def _uncontrolled(t, x, plant):
 def mss_control(*, workspace, orbits):
     """Table 5-3: peak torques, link deflections and pointing error of the controlled MSS slews."""
     run_orbits = MSS_ORBITS if orbits is None else orbits
-    base = load_config_dict(MSS_CONFIG)
-    period = float(base["orbit"]["period"])
+    base = load_spacecraft(MSS_CONFIG)
+    period = base.orbit.period
     kp, kv = gains_from_orbit_units(*MSS_GAINS, _orbital_rate(base))
     record = (*_LINK_TIPS[UPPER_LINK], *_LINK_TIPS[LOWER_LINK], *_POINTING_NAMES)
     open_loop = {}
@@ -130,15 +129,14 @@ def mss_control(*, workspace, orbits):
                 workspace, fmu, case=f"{case.slew.slug}_uncontrolled", period=period, controller=_uncontrolled,
                 orbits=run_orbits, record=record, max_step=MSS_MAX_STEP)
         fmu, uncontrolled = open_loop[case.slew.slug]
-        switch_on = _switch_on_time(case, find_body(data, LOWER_LINK)["slew"])
+        slew = data.body(LOWER_LINK).slew
+        switch_on = _switch_on_time(case, slew)
         run = _closed_loop(workspace, fmu, case=case.slug, period=period,
                            controller=flt_controller(kp=kp, kv=kv, switch_on_time=switch_on), orbits=run_orbits,
                            record=record, max_step=MSS_MAX_STEP)
         comparisons += _mss_rows(case, run=run, uncontrolled=uncontrolled, switch_on=switch_on,
                                  at_thesis_length=run_orbits == MSS_ORBITS)
-        slew = find_body(data, LOWER_LINK)["slew"]
-        _mss_figure(workspace, case=case, run=run, uncontrolled=uncontrolled,
-                    slew_end=float(slew["start"]) + float(slew["duration"]))
+        _mss_figure(workspace, case=case, run=run, uncontrolled=uncontrolled, slew_end=slew.start + slew.duration)
     notes = [
         f"Control: the FLT of Eqs. 5.2/5.8 with q_d = 0, K_p = {MSS_GAINS[0]:g}, K_v = {MSS_GAINS[1]:g} in orbit-rate "
         "units (K_p n^2, K_v n, n = 2 pi / 6000 s), M~ and F~ from the actual state (QCLC); zero torque before the "

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 from ..simulation.plots import ATTITUDE_NAMES
 from .common import (_CENTIMETRES_PER_METRE, MSS_CONFIG, Comparison, Curve, Panel, _figure, _libration_panel,
-                     _max_norm, _orbits, _series, _tail_mean, find_body, load_config_dict, thesis_study, with_attach,
+                     _max_norm, _orbits, _series, _tail_mean, load_spacecraft, thesis_study, with_attach,
                      with_slew, with_stiffness_factor)
 
 __all__ = ["LOWER_LINK", "SLEW_CASES", "TABLE_4_4", "UPPER_LINK", "SlewCase", "mss_slew", "slew_variant"]
@@ -105,7 +105,7 @@ _LINK_TIPS = {link: (f"{link}.tip_y", f"{link}.tip_z") for link in (UPPER_LINK, 
 
 
 def slew_variant(base, *, case):
-    """The configuration data of a Table 4-4 case, from ``configs/mss.yaml``'s data ``base``.
+    """The spacecraft of a Table 4-4 case, from ``configs/mss.yaml``'s, ``base``.
 
     Sets the lower link's slew axis (:data:`MANEUVER_AXES`) and period, the base position
     ``[0, base_offset, 0]`` on the station, and the links' stiffness factor. The thesis moves the
@@ -123,7 +123,7 @@ def slew_variant(base, *, case):
 def mss_slew(*, workspace, orbits):
     """Table 4-4: ten slews of the MSS lower link, maximum link deflections and pointing error."""
     run_orbits = SLEW_ORBITS if orbits is None else orbits
-    base = load_config_dict(MSS_CONFIG)
+    base = load_spacecraft(MSS_CONFIG)
     outputs = ["orbit_count", *ATTITUDE_NAMES, *_LINK_TIPS[UPPER_LINK], *_LINK_TIPS[LOWER_LINK], *_POINTING_NAMES]
     comparisons = []
     for case in SLEW_CASES:
@@ -148,7 +148,7 @@ def mss_slew(*, workspace, orbits):
                 case.label, f"S_tot at {_orbits(result)[-1]:.4g} orbit [cm]",
                 _CENTIMETRES_PER_METRE * _series(result, "pointing.total")[-1], pointing, source))
         _slew_figure(workspace, case=case, result=result, slew_end=60.0 * case.duration_minutes
-                     + float(find_body(base, LOWER_LINK)["slew"]["start"]))
+                     + base.body(LOWER_LINK).slew.start)
     notes = [
         "Max |tip deflection| is max over the run of sqrt(tip_y^2 + tip_z^2) (Eq. 4.1 with unit-tip mode shapes).",
         "S_tot is pointing.total, |target - tip| in F_s relative to the system's centre of mass (Eq. 4.5), "

@@ -4,14 +4,13 @@
 
 from __future__ import annotations
 
-import copy
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from .common import (PMC_CONFIG, PMC_ECCENTRICITY, PMC_OUTPUT_INTERVAL, PV_ARRAY_THERMAL_RATIO, Comparison, Curve,
-                     Panel, StudyError, _figure, _max_abs, _orbits, _series, load_config_dict, pmc_eccentric_variant,
+                     Panel, StudyError, _figure, _max_abs, _orbits, _series, load_spacecraft, pmc_eccentric_variant,
                      pmc_thermal_variant, thesis_study, with_initial)
 
 __all__ = ["MICROGRAVITY_CASES", "MicrogravityCase", "microgravity_variant", "pmc_microgravity"]
@@ -115,7 +114,7 @@ MICROGRAVITY_CASES = (
 
 
 def microgravity_variant(base, *, case):
-    """The configuration data of a microgravity case, from ``configs/pmc.yaml``'s data ``base``."""
+    """The spacecraft of a microgravity case, from ``configs/pmc.yaml``'s, ``base``."""
     data = base
     if case.initial:
         body, coordinate = case.initial
@@ -124,15 +123,15 @@ def microgravity_variant(base, *, case):
         data = pmc_thermal_variant(data)
     if case.eccentric:
         data = pmc_eccentric_variant(data)
-    return copy.deepcopy(data)
+    return data
 
 
 @thesis_study("pmc-microgravity", "PMC angular velocities, angular accelerations and boom-centre accelerations "
                             "(thesis §4.3.3, Figs. 4-17 to 4-20)")
 def pmc_microgravity(*, workspace, orbits):
     """Figs. 4-17, 4-18a-d and 4-20a-b: peak angular rates and microgravity levels of the PMC."""
-    base = load_config_dict(PMC_CONFIG)
-    boom = base["bodies"][0]["name"]
+    base = load_spacecraft(PMC_CONFIG)
+    boom = base.bodies[0].name
     omega = [f"angular_velocity.{axis}" for axis in _AXES]
     alpha = [f"angular_acceleration_ug.{axis}" for axis in _AXES]
     centre = [f"{boom}.centre_acceleration.{direction}" for direction in _BOOM_DIRECTIONS]

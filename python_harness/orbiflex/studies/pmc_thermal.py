@@ -10,7 +10,7 @@ from ..simulation.plots import ATTITUDE_NAMES
 from .common import (_CENTIMETRES_PER_METRE, PMC_CONFIG, PMC_ECCENTRICITY, PMC_ORBITS, PMC_OUTPUT_INTERVAL,
                      PV_ARRAY_THERMAL_RATIO, PV_ARRAYS, Comparison, Curve, Panel, _figure, _flexible_names,
                      _libration_panel, _max_abs, _max_norm, _orbits, _series, _tip_outputs, _value_at_orbit,
-                     load_config_dict, pmc_eccentric_variant, pmc_thermal_variant, thesis_study)
+                     load_spacecraft, pmc_eccentric_variant, pmc_thermal_variant, thesis_study)
 
 __all__ = ["pmc_thermal"]
 
@@ -29,7 +29,7 @@ THERMAL_PITCH_DEG = -10.0
 def pmc_thermal(*, workspace, orbits):
     """Figs. 4-15 and 4-16: the PMC from its design configuration, thermal and eccentric vs. reference."""
     run_orbits = PMC_ORBITS if orbits is None else orbits
-    base = load_config_dict(PMC_CONFIG)
+    base = load_spacecraft(PMC_CONFIG)
     cases = {
         "reference": (base, "design configuration, circular orbit, no thermal deformation (Fig. 4-11)"),
         "thermal": (pmc_thermal_variant(base), f"PV arrays thermally deformed, L* = {PV_ARRAY_THERMAL_RATIO:g} "

@@ -29,7 +29,6 @@ t = 0 and from rest in the design attitude.
 
 from __future__ import annotations
 
-import copy
 import csv
 import math
 import re
@@ -39,12 +38,13 @@ from pathlib import Path
 import numpy as np
 
 from ..fmu.build import REPO
+from ..config import Spacecraft
 from ..errors import SimulationError
 from ..simulation.plots import ATTITUDE_NAMES
 from ..simulation.simulate import markdown_cell
 from .common import (Comparison, Curve, Panel, StudyError, StudyReport, StudyWorkspace, _figure,
-                      _libration_panel, _orbits, _series, _value_at_orbit, find_body, with_block,
-                      load_config_dict)
+                      _libration_panel, _orbits, _series, _value_at_orbit, load_spacecraft,
+                      with_block)
 
 __all__ = [
     "LENGTH_OUTPUT",
@@ -276,9 +276,9 @@ THESIS_QUOTES = (
 # Variant configurations
 
 
-def with_deploy(data, *, body, **changes):
-    """A copy of ``data`` with keys of ``body``'s ``deploy`` block changed (``from_length=`` ..., as floats)."""
-    return with_block(data, body=body, block="deploy", **{key: float(value) for key, value in changes.items()})
+def with_deploy(craft, *, body, **changes):
+    """``craft`` with keys of ``body``'s ``deploy`` block changed (``from_length=`` ..., as floats)."""
+    return with_block(craft, body=body, block="deploy", **{key: float(value) for key, value in changes.items()})
 
 
 def _rotation_z(angle_deg):
@@ -313,8 +313,8 @@ def _clean(value):
     return float(round(value, 9)) + 0.0
 
 
-def rotated_unit(data, *, angle_deg):
-    """A copy of ``data`` with the whole spacecraft rotated by ``angle_deg`` about Z_c.
+def rotated_unit(craft, *, angle_deg):
+    """``craft`` with the whole spacecraft rotated by ``angle_deg`` about Z_c.
 
     The central body's inertia tensor and cm become R I R^T and R cm, and each body attached to it
     gets attach R a and orientation R R_orientation (Eq. 2.30a); bodies further down the tree are
@@ -324,34 +324,27 @@ def rotated_unit(data, *, angle_deg):
     Raises
     ------
     StudyError
-        The central body is not rigid, or its inertia is not written as a 3 x 3 list.
+        The central body is not rigid.
     """
-    variant = copy.deepcopy(data)
-    central = variant["bodies"][0]
-    if central.get("kind") != "rigid":
-        raise StudyError(f"rotated_unit needs a rigid central body (got kind {central.get('kind')!r}): a beam or "
-                         "plate central body lies along X_c by definition")
-    inertia = central.get("inertia")
-    if not (isinstance(inertia, list) and len(inertia) == 3 and all(isinstance(row, list) and len(row) == 3
-                                                                   for row in inertia)):
-        raise StudyError(f"{central.get('name')}.inertia must be a 3 x 3 list to be rotated (got {inertia!r})")
+    central = craft.bodies[0]
+    if central.kind != "rigid":
+        raise StudyError(f"rotated_unit needs a rigid central body (got kind {central.kind!r}): a beam or plate "
+                         "central body lies along X_c by definition")
     rotation = _rotation_z(angle_deg)
-    central["inertia"] = [[_clean(value) for value in row] for row in rotation @ np.array(inertia, dtype=float)
-                          @ rotation.T]
-    if "cm" in central:
-        central["cm"] = [_clean(value) for value in rotation @ np.array(central["cm"], dtype=float)]
-    for entry in variant["bodies"][1:]:
-        if entry.get("parent") != central["name"]:
-            continue
-        entry["attach"] = [_clean(value) for value in rotation @ np.array(entry.get("attach", [0.0] * 3), dtype=float)]
-        entry["orientation"] = _orientation_angles(rotation @ _orientation_matrix(entry.get("orientation", [0.0] * 3)))
-    return variant
+    data = craft.model_dump(exclude_unset=True)
+    data["bodies"][0]["inertia"] = [[_clean(value) for value in row]
+                                    for row in rotation @ np.array(central.inertia) @ rotation.T]
+    data["bodies"][0]["cm"] = [_clean(value) for value in rotation @ np.array(central.cm)]
+    for entry, body in zip(data["bodies"][1:], craft.bodies[1:]):
+        if body.parent == central.name:
+            entry["attach"] = [_clean(value) for value in rotation @ np.array(body.attach)]
+            entry["orientation"] = _orientation_angles(rotation @ _orientation_matrix(body.orientation))
+    return Spacecraft.from_data(data, source=f"{craft.name}, rotated by {angle_deg:g} deg about Z_c")
 
 
 def _pedal_lengths(base):
     """(stowed, deployed) length of the pedals [m]: configs/sfu.yaml's deployment, 3 m -> 9.7 m."""
-    lengths = {(float(find_body(base, pedal)["deploy"]["from_length"]),
-                float(find_body(base, pedal)["deploy"]["to_length"])) for pedal in PEDALS}
+    lengths = {(base.body(pedal).deploy.from_length, base.body(pedal).deploy.to_length) for pedal in PEDALS}
     if len(lengths) != 1:
         raise StudyError(f"the pedals of {SFU_CONFIG} deploy over different lengths ({sorted(lengths)}); the cases "
                          "assume one stowed and one deployed length")
@@ -371,7 +364,7 @@ OOP_MAIN_BODY = ("kept", "rolled")
 
 
 def sfu_variant(base, *, case, deployment_model="thesis", oop_main_body="kept"):
-    """The configuration data of a Table 4-6 case, from ``configs/sfu.yaml``'s data ``base``.
+    """The spacecraft of a Table 4-6 case, from ``configs/sfu.yaml``'s, ``base``.
 
     The moving pedals deploy (stowed -> deployed length) or retrieve (deployed -> stowed) at a
     constant rate from t = 0 over ``case.duration``; in the one-pedal cases B_1 (``sap_1``) keeps
@@ -397,9 +390,8 @@ def sfu_variant(base, *, case, deployment_model="thesis", oop_main_body="kept"):
         # (Figs. 4-31b, 4-33) show bounded pitch of a few degrees.
         data = rotated_unit(data, angle_deg=OOP_ROTATION_DEG)
         if oop_main_body == "kept":
-            data["bodies"][0]["inertia"] = copy.deepcopy(base["bodies"][0]["inertia"])
-    data["deployment_model"] = deployment_model
-    return data
+            data = data.with_body(base.bodies[0].name, inertia=base.bodies[0].inertia)
+    return data.with_changes(deployment_model=deployment_model)
 
 
 def _moving_pedals(case):
@@ -747,8 +739,8 @@ def sfu_deploy(*, out_root="out", orbits=None, deployment_model="thesis", oop_ma
         name = STUDY_NAME if deployment_model == "thesis" else f"{STUDY_NAME}-{deployment_model}"
     directory = Path(out_root) / name
     workspace = StudyWorkspace(name=name, directory=directory)
-    base = load_config_dict(SFU_CONFIG)
-    period = float(base["orbit"]["period"])
+    base = load_spacecraft(SFU_CONFIG)
+    period = base.orbit.period
     outputs = ["orbit_count", *ATTITUDE_NAMES, *(f"{pedal}.tip" for pedal in PEDALS),
                *(f"{pedal}.{LENGTH_OUTPUT}" for pedal in PEDALS)]
     runs = {}
