@@ -87,35 +87,53 @@ def test_jacobi_integral_changes_by_the_work_of_the_slew(tmp_path):
     assert np.max(np.abs(change - work)) < 1e-6 * np.max(np.abs(work))
 
 
-def sun_in_orbit_frame(rho, inc, omega, theta):
-    """Independent construction: perifocal axes by rotations Rz(rho) Rx(i) Rz(omega) in the ecliptic frame whose X points to the sun."""
-    R = Rotation.from_euler("ZXZ", [rho, inc, omega]).as_matrix()
-    P, Q, W = R[:, 0], R[:, 1], R[:, 2]
-    u = np.array([1.0, 0.0, 0.0])
-    y = np.cos(theta) * P + np.sin(theta) * Q
-    z = -np.sin(theta) * P + np.cos(theta) * Q
-    return np.array([u @ W, u @ y, u @ z])
+def radiation_eq_2_3(rho, inc, omega, theta):
+    """u_hat, the direction the solar radiation travels, in F_s: Eqs. 2.3-2.4 as printed (a_1's sin phi as sin rho)."""
+    a1 = np.cos(rho) * np.cos(omega) + np.sin(rho) * np.cos(inc) * np.sin(omega)
+    a2 = np.cos(rho) * np.sin(omega) - np.sin(rho) * np.cos(inc) * np.cos(omega)
+    a3 = np.sin(rho) * np.sin(inc)
+    return np.array([a3, -a1 * np.cos(theta) + a2 * np.sin(theta), a1 * np.sin(theta) + a2 * np.cos(theta)])
 
 
-def test_sun_direction_and_incidence_cosines(tmp_path):
-    elements = dict(ascending_node=25.0, inclination=23.45, perigee_argument=40.0, eccentricity=0.0)
+def attitude_matrix(pitch, roll, yaw):
+    """F_c -> F_s: pitch about X_s, roll about Z_1, yaw about Y_2 (Fig. 2-4), as intrinsic rotations."""
+    return Rotation.from_euler("XZY", [pitch, roll, yaw]).as_matrix()
 
-    def pointing_at_sun(d):
-        d["orbit"].update(elements)
-        d["initial"] = {"pitch": 0.0, "roll": 0.0, "yaw": 0.0}
-        for b in d["bodies"]:
-            b.pop("initial", None)
 
-    fmu = fmu_for(write_variant(tmp_path, "sun", "chan_mss", pointing_at_sun), tmp_path)
-    result = simulate_fmu(str(fmu), relative_tolerance=1e-10, output_interval=60.0,
-                          output=["true_anomaly", "pitch", "station.sun.x", "station.sun.y", "station.sun.z"])
-    rho, inc, omega = (np.radians(elements[k]) for k in ("ascending_node", "inclination", "perigee_argument"))
-    for row in result[:: len(result) // 20]:
-        expected = sun_in_orbit_frame(rho, inc, omega, row["true_anomaly"])
-        attitude = Rotation.from_euler("xzy", [row["pitch"], 0, 0]).as_matrix()  # F_c -> F_s (roll, yaw stay 0)
-        got = np.array([row["station.sun.x"], row["station.sun.y"], row["station.sun.z"]])
-        assert np.linalg.norm(got) == pytest.approx(1.0, abs=1e-12)
-        assert got == pytest.approx(attitude.T @ expected, abs=1e-9)
+def test_sun_outputs_are_minus_u_hat_of_eqs_2_3_2_4_at_random_angles(tmp_path):
+    """sun.* is the unit vector toward the sun, -u_hat, with u_hat from the printed Eqs. 2.3-2.4, for any rho, i,
+    omega, true anomaly and attitude, to round-off (central body: F_c; upper_link: its own frame, Eq. 2.8b)."""
+    fmu = fmu_for(CONFIGS / "chan_mss.yaml")
+    rng = np.random.default_rng(2024)
+    upper_in_station = Rotation.from_euler("y", -90.0, degrees=True).as_matrix()  # orientation [0, -90, 0]
+    for _ in range(8):
+        rho, inc, omega = rng.uniform(-np.pi, np.pi), rng.uniform(0.0, np.pi), rng.uniform(-np.pi, np.pi)
+        parameters = {"orbit.ascending_node": rho, "orbit.inclination": inc, "orbit.perigee_argument": omega,
+                      "orbit.eccentricity": rng.uniform(0.0, 0.5)}
+        with PlantFunction(fmu, parameters=parameters) as plant:
+            x = np.zeros(plant.nx)
+            x[:3] = rng.uniform(-1.2, 1.2, 3)
+            plant.derivatives(x, t=rng.uniform(0.0, 6000.0))
+            theta, = plant.get(["true_anomaly"])
+            station = np.array(plant.get([f"station.sun.{a}" for a in "xyz"]))
+            upper = np.array(plant.get([f"upper_link.sun.{a}" for a in "xyz"]))
+        toward_sun = attitude_matrix(*x[:3]).T @ -radiation_eq_2_3(rho, inc, omega, theta)
+        assert station == pytest.approx(toward_sun, abs=1e-14)
+        assert upper == pytest.approx(upper_in_station.T @ toward_sun, abs=1e-14)
+
+
+def test_rho_is_the_sun_s_angle_from_the_ascending_node():
+    """The geometry in words (README): the sun lies in the ecliptic at rho from the ascending node N, toward
+    Z_e x N. At the node (omega + theta = 0) the local vertical points along N, so it makes the angle rho with
+    the sun whatever the inclination; a quarter orbit on it points along M = W x N, where the sun's component is
+    sin rho cos i."""
+    rng = np.random.default_rng(5)
+    for rho, inc, omega in rng.uniform(-np.pi, np.pi, (5, 3)):
+        at_node = -radiation_eq_2_3(rho, inc, omega, -omega)
+        assert at_node[1] == pytest.approx(np.cos(rho), abs=1e-15)
+        assert -radiation_eq_2_3(rho, inc, omega, np.pi / 2 - omega)[1] == pytest.approx(np.sin(rho) * np.cos(inc),
+                                                                                        abs=1e-15)
+        assert at_node[0] == pytest.approx(-np.sin(rho) * np.sin(inc), abs=1e-15)  # orbit normal X_s
 
 
 def test_a_body_aligned_with_the_sun_sees_incidence_cosines_1_0_0(tmp_path):
@@ -135,7 +153,8 @@ def test_a_body_aligned_with_the_sun_sees_incidence_cosines_1_0_0(tmp_path):
 
 @pytest.mark.parametrize("ratio", [0.1, 0.3, 0.6])
 def test_parabolic_thermal_shape_against_eq_2_15(ratio, tmp_path):
-    """Eq. 2.17 against the exact centreline of Eq. 2.15, -l* ln cos(eta/l*) cos(phi).
+    """Eq. 2.17 against the exact centreline of Eq. 2.15, -l* ln cos(eta/l*) cos(phi), with phi measured from
+    u_hat = -sun (the direction of the radiation).
 
     The thesis calls the difference about 3 % for eta/l* < 0.6. Measured
     against the distance eta along the appendage it is at most 2.0 % there;
@@ -162,11 +181,62 @@ def test_parabolic_thermal_shape_against_eq_2_15(ratio, tmp_path):
         plant.derivatives(x)
         tip_y, tip_z, sun_y, sun_z = plant.get(["upper_link.tip_y", "upper_link.tip_z", "upper_link.sun.y", "upper_link.sun.z"])
     assert abs(sun_z) > 0.1
-    for tip, cosine in ((tip_y, sun_y), (tip_z, sun_z)):
+    for tip, cosine in ((tip_y, -sun_y), (tip_z, -sun_z)):
         parabola = 0.5 * length**2 / lstar * cosine
         assert tip == pytest.approx(parabola, rel=1e-12)
         exact = -lstar * np.log(np.cos(length / lstar)) * cosine
         assert abs(tip - exact) / length <= 0.03 * abs(cosine)
+
+
+def facing_the_sun(d, *, strain):
+    """chan_mss with its upper link's own +Y (own X along X_c) and a plate's own +Z on +Y_c, the sun's
+    direction at theta = 0 for rho = i = omega = 0 (README: the sun on the ascending node)."""
+    d["thermal"] = True
+    d["thermal_strain"] = strain
+    d["orbit"].update(ascending_node=0.0, inclination=0.0, perigee_argument=0.0)
+    upper = body(d, "upper_link")
+    upper.update(orientation=[0.0, 0.0, 0.0], thermal={"ratio": 0.2}, modes=2)
+    upper.pop("initial", None)
+    plate = {"name": "panel", "kind": "plate", "parent": "station", "attach": [0.0, 0.0, 5.0],
+             "orientation": [-90.0, 0.0, 0.0],  # own X = X_c, own Y = -Z_c, own Z = +Y_c
+             "mass": 50.0, "length": 20.0, "width": 4.0, "frequency": 0.05, "modes": [2, 1],
+             "thermal": {"ratio": 0.1}}
+    d["bodies"] = [body(d, "station"), upper, plate]
+
+
+@pytest.mark.parametrize("strain", ["thesis", "stress_free"])
+def test_a_member_facing_the_sun_bows_away_from_it(strain, tmp_path):
+    """Eqs. 2.17-2.18, phi from u_hat (the radiation's direction): a beam whose own +Y faces the sun deflects
+    toward -Y by (l^2 / 2 l*) |cos phi^y|, a plate whose own +Z faces it toward -Z; tip_y/z and tip are the
+    total deflection, tip_elastic_y/z and tip_elastic Eq. 4.1's (4.2a's) modal sum alone (unit tip scaling)."""
+    config = write_variant(tmp_path, f"facing_{strain}", "chan_mss", lambda d: facing_the_sun(d, strain=strain))
+    rng = np.random.default_rng(11)
+    with PlantFunction(fmu_for(config, tmp_path)) as plant:
+        modal = {name: rng.uniform(-0.05, 0.05) for name in plant.state_names if "." in name
+                 and not name.endswith("_rate")}
+        for pitch, modal_scale in ((0.0, 0.0), (np.radians(35.0), 0.0), (np.radians(-20.0), 1.0)):
+            x = np.zeros(plant.nx)
+            x[0] = pitch
+            for name, value in modal.items():
+                x[plant.state_names.index(name)] = modal_scale * value
+            plant.derivatives(x)
+            sun_y, sun_z, panel_sun_z = plant.get(["upper_link.sun.y", "upper_link.sun.z", "panel.sun.z"])
+            assert sun_y == pytest.approx(np.cos(pitch), abs=1e-15) and panel_sun_z == pytest.approx(np.cos(pitch))
+            tip = dict(zip(["y", "z", "ey", "ez", "p", "ep"], plant.get(
+                ["upper_link.tip_y", "upper_link.tip_z", "upper_link.tip_elastic_y", "upper_link.tip_elastic_z",
+                 "panel.tip", "panel.tip_elastic"])))
+            beam_thermal, plate_thermal = 100.0**2 / (2 * 500.0), 20.0**2 / (2 * 200.0)
+            elastic = {key: modal_scale * sum(v for n, v in modal.items() if n.startswith(prefix))
+                       for key, prefix in (("ey", "upper_link.P"), ("ez", "upper_link.Q"))}
+            # the plate's tip on y = 0, phi_s(l) = psi_1 = 1 (Eq. 4.2a)
+            elastic["ep"] = modal_scale * (modal["panel.H1_1"] + modal["panel.H2_1"])
+            for key in ("ey", "ez", "ep"):
+                assert tip[key] == pytest.approx(elastic[key], rel=1e-12, abs=1e-15), key
+            assert tip["y"] - tip["ey"] == pytest.approx(-beam_thermal * abs(sun_y), rel=1e-12)
+            assert tip["z"] - tip["ez"] == pytest.approx(-beam_thermal * sun_z, rel=1e-12, abs=1e-15)
+            assert tip["p"] - tip["ep"] == pytest.approx(-plate_thermal * abs(panel_sun_z), rel=1e-12)
+            if modal_scale == 0.0:
+                assert tip["y"] < 0 and tip["p"] < 0
 
 
 def test_table_slews_are_twice_continuously_differentiable_and_start_and_end_at_rest():
@@ -190,3 +260,18 @@ def test_table_slews_are_twice_continuously_differentiable_and_start_and_end_at_
         ahead, back = check_tool("slew", *[str(v) for row in table for v in row], "at", repr(t + h), repr(t - h))
         assert (ahead["angle"] - back["angle"]) / (2 * h) == pytest.approx(rows[t]["rate"], rel=1e-6, abs=1e-9)
         assert (ahead["rate"] - back["rate"]) / (2 * h) == pytest.approx(rows[t]["acceleration"], rel=1e-6, abs=1e-9)
+
+
+@pytest.mark.parametrize("strain", ["thesis", "stress_free"])
+def test_thermal_plate_and_beam_match_the_lagrangian_with_general_orbit_angles(strain, tmp_path):
+    """INSAT II's thermally deformed array (a plate) and boom (a beam) in an eccentric orbit with rho, i, omega
+    all nonzero: the fast assembly against the Lagrangian differentiated by dual numbers, whose thermal shape
+    bows along u_hat of the printed Eqs. 2.3-2.4 (tests/cpp/check_main.cpp), not along sun.hpp's construction."""
+    def general(d):
+        d["thermal_strain"] = strain
+        d["orbit"].update(eccentricity=0.15, ascending_node=-65.0, inclination=110.0, perigee_argument=140.0)
+        d["initial"] = {"pitch": 20.0, "roll": -15.0, "yaw": 30.0}
+
+    config = write_variant(tmp_path, f"insat2_general_{strain}", "insat2_thermal", general)
+    for row in check_tool("lagrangian", str(normalized_json(config, tmp_path)), "4"):
+        assert row["ok"] and row["mass_error"] < 1e-9 and row["force_error"] < 1e-9, row

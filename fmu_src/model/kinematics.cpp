@@ -6,8 +6,9 @@ namespace orbiflex {
 
 namespace {
 
-// Thermal amplitudes c = s_axis / l* of body k from its local sun direction s
-// (Eq. 2.17), their partial velocities and their acceleration with q_dd = 0.
+// Thermal amplitudes c = u_axis / l* = -s_axis / l* of body k (Eqs. 2.17-2.18):
+// the member bows along u = -s, the direction the radiation travels, away from
+// the sun s; their partial velocities and their acceleration with q_dd = 0.
 // The sun is fixed in inertial space, so s_dot = s x Omega (local components).
 template <class S> void thermalAmplitudes(const BodyModel& bm, BodyStateT<S>& b) {
   const int nk = bm.modeCount();
@@ -15,7 +16,7 @@ template <class S> void thermalAmplitudes(const BodyModel& bm, BodyStateT<S>& b)
   const Vec3<S> W = b.C.transpose() * b.W, alpha0 = b.C.transpose() * b.alpha0;
   const Vec3<S> sDot = b.sun.cross(W);
   const Vec3<S> sAcc0 = sDot.cross(W) + b.sun.cross(alpha0);
-  const double k = 1.0 / bm.thermalLength();
+  const double k = -1.0 / bm.thermalLength();
   for (int r = 0; r < bm.thermalCount(); ++r) {
     const int a = bm.thermalAxis(r);
     b.zeta(nk + r) = k * b.sun(a);

@@ -1,13 +1,21 @@
-// Direction of the sun in the orbital frame F_s (thesis §2.2.4, Eqs. 2.3-2.4,
-// derived anew: the printed a_1 and component order are misprints, DESIGN §4).
-// The ecliptic reference direction X_e points to the sun; the orbit has
-// ascending node rho (measured from X_e), inclination i to the ecliptic and
-// argument of perigee omega. With the perifocal unit vectors P (perigee),
-// Q (90 deg ahead) and W (orbit normal):
-//   u_P = cos rho cos omega - sin rho sin omega cos i
-//   u_Q = -cos rho sin omega - sin rho cos omega cos i
-//   u_W = sin rho sin i
-// and at true anomaly theta, Y_s = cos theta P + sin theta Q, Z_s = -sin theta P + cos theta Q, X_s = W.
+// Direction of the sun in the orbital frame F_s (thesis §2.2.4, Eqs. 2.3-2.4
+// with a_1's misprinted sin(phi) read as sin(rho), DESIGN §4).
+//
+// The geometry the printed equations describe: the sun lies in the ecliptic
+// at the angle rho from the orbit's ascending node N, measured about the
+// ecliptic's north pole Z_e (the pole the orbit normal leans to for i < 90
+// deg), i.e. from N toward E = Z_e x N. The orbit plane is tilted about N by
+// the inclination i; omega is the argument of the perigee and theta the true
+// anomaly, so the spacecraft is at the argument of latitude u = omega + theta
+// from N. The thesis's u_hat (Eq. 2.3) is the direction the radiation travels,
+// from the sun to the spacecraft; this function returns the opposite, the unit
+// vector s = -u_hat toward the sun. With M = W x N in the orbit plane, 90 deg
+// ahead of N, and W the orbit normal (= X_s), E = cos i M - sin i W, so
+//   s = cos rho N + sin rho cos i M - sin rho sin i W,
+// and with Y_s = cos u N + sin u M (local vertical), Z_s = -sin u N + cos u M:
+//   s . X_s = -sin rho sin i                               (= -a_3)
+//   s . Y_s =  cos rho cos u + sin rho cos i sin u          (= a_1 cos theta - a_2 sin theta)
+//   s . Z_s = -cos rho sin u + sin rho cos i cos u          (= -a_1 sin theta - a_2 cos theta)
 #pragma once
 #include <cmath>
 
@@ -19,10 +27,10 @@ namespace orbiflex {
 template <class S> Vec3<S> sunInOrbitFrame(const OrbitElements& o, const S& theta) {
   using std::cos; using std::sin;
   const double cr = std::cos(o.ascendingNode), sr = std::sin(o.ascendingNode);
-  const double cw = std::cos(o.perigeeArgument), sw = std::sin(o.perigeeArgument);
   const double ci = std::cos(o.inclination), si = std::sin(o.inclination);
-  const double uP = cr * cw - sr * sw * ci, uQ = -cr * sw - sr * cw * ci, uW = sr * si;
-  return Vec3<S>(S(uW), uP * cos(theta) + uQ * sin(theta), -uP * sin(theta) + uQ * cos(theta));
+  const S u = o.perigeeArgument + theta;  // argument of latitude
+  const S cu = cos(u), su = sin(u);
+  return Vec3<S>(S(-sr * si), cr * cu + sr * ci * su, -cr * su + sr * ci * cu);
 }
 
 }  // namespace orbiflex

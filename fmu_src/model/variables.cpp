@@ -19,6 +19,13 @@ const char* kInertiaNames[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
 
 constexpr double kMicroG = 9.80665e-6;  // m/s^2
 
+// The local row a tip output reads (Y: 1, Z: 2) and whether it is Eq. (4.1)'s
+// elastic part alone rather than the total, elastic plus thermal deflection.
+int tipRow(OutputKind kind) { return kind == OutputKind::TipY || kind == OutputKind::TipElasticY ? 1 : 2; }
+bool elasticTip(OutputKind kind) {
+  return kind == OutputKind::TipElasticY || kind == OutputKind::TipElasticZ || kind == OutputKind::PlateTipElastic;
+}
+
 // Value references of the attitude angles and of the modal coordinates of
 // body k and its ancestors: what a body's orientation and position depend on.
 std::vector<int> chainStates(const Model& model, int firstState, int k) {
@@ -158,10 +165,18 @@ void VariableTable::addOutputs(const Model& model) {
       add(output(b.name + ".slew_power", "W", "Power the slew drive delivers (torque times slew rate)", OutputKind::SlewPower, k));
     }
     if (b.kind == BodyKind::Beam) {
-      add(output(b.name + ".tip_y", "m", "Tip deflection along the beam's Y (Eq. 4.1)", OutputKind::TipY, k));
-      add(output(b.name + ".tip_z", "m", "Tip deflection along the beam's Z (Eq. 4.1)", OutputKind::TipZ, k));
+      add(output(b.name + ".tip_y", "m", "Total tip deflection along the beam's Y, elastic (Eq. 4.1) plus thermal (Eq. 2.17)",
+                 OutputKind::TipY, k));
+      add(output(b.name + ".tip_z", "m", "Total tip deflection along the beam's Z, elastic (Eq. 4.1) plus thermal (Eq. 2.17)",
+                 OutputKind::TipZ, k));
+      add(output(b.name + ".tip_elastic_y", "m", "Elastic tip deflection along the beam's Y (Eq. 4.1)", OutputKind::TipElasticY, k));
+      add(output(b.name + ".tip_elastic_z", "m", "Elastic tip deflection along the beam's Z (Eq. 4.1)", OutputKind::TipElasticZ, k));
     } else if (b.kind == BodyKind::Plate) {
-      add(output(b.name + ".tip", "m", "Tip deflection of the plate's centre line y = 0 (Eq. 4.2a)", OutputKind::PlateTip, k));
+      add(output(b.name + ".tip", "m",
+                 "Total tip deflection of the plate's centre line y = 0, elastic (Eq. 4.2a) plus thermal (Eq. 2.18)",
+                 OutputKind::PlateTip, k));
+      add(output(b.name + ".tip_elastic", "m", "Elastic tip deflection of the plate's centre line y = 0 (Eq. 4.2a)",
+                 OutputKind::PlateTipElastic, k));
     }
   }
   for (int i = 0; i < 3; ++i)
@@ -306,13 +321,18 @@ void VariableTable::addDependencies(const Model& model) {
         }
         case OutputKind::TipY:
         case OutputKind::TipZ:
-        case OutputKind::PlateTip: {
+        case OutputKind::PlateTip:
+        case OutputKind::TipElasticY:
+        case OutputKind::TipElasticZ:
+        case OutputKind::PlateTipElastic: {
           const BodyModel& bm = model.body(v.index);
-          const int row = v.output == OutputKind::TipY ? 1 : 2;
+          const int row = tipRow(v.output);
           for (int r = 0; r < bm.modeCount(); ++r)
             if (std::abs(bm.tipShape()(row, r)) > 1e-12) v.dependencies.push_back(firstState_ + model.offset(v.index) + r);
-          if (bm.thermalCount()) v.dependencies = join(v.dependencies, chainStates(model, firstState_, model.joint(v.index).parent));
-          extraParams.clear();
+          // the thermal part follows the body's orientation to the sun and its l* and length
+          const bool thermalPart = bm.thermalCount() > 0 && !elasticTip(v.output);
+          if (thermalPart) v.dependencies = join(v.dependencies, chainStates(model, firstState_, model.joint(v.index).parent));
+          if (!thermalPart) extraParams.clear();
           break;
         }
         case OutputKind::CentreOfMassShift:
@@ -401,10 +421,14 @@ S outputValue(const Model& model, const DataT<S>& d, const VectorX<S>& x, const 
     }
     case OutputKind::TipY:
     case OutputKind::TipZ:
-    case OutputKind::PlateTip: {
+    case OutputKind::PlateTip:
+    case OutputKind::TipElasticY:
+    case OutputKind::TipElasticZ:
+    case OutputKind::PlateTipElastic: {
       const BodyModel& bm = model.body(v.index);
-      const int row = v.output == OutputKind::TipY ? 1 : 2;
-      return bm.tipShape().row(row).dot(d.body[v.index].zeta);
+      // elastic: the modal columns alone (Eqs. 4.1, 4.2a); total: with the thermal columns (Eqs. 2.17-2.18)
+      const int columns = elasticTip(v.output) ? bm.modeCount() : bm.modeCount() + bm.thermalCount();
+      return bm.tipShape().row(tipRow(v.output)).head(columns).dot(d.body[v.index].zeta.head(columns));
     }
     case OutputKind::CentreOfMassShift: return d.cm(v.i) - model.undeformedCentreOfMass()(v.i);
     case OutputKind::SystemInertia: return d.inertiaSys(v.i, v.j);

@@ -16,6 +16,7 @@ enum class Binding { Time, State, Derivative, Input, Output, Parameter };
 
 enum class OutputKind {
   TrueAnomaly, OrbitCount, AngularVelocity, AngularAcceleration, AngularAccelerationMicroG, TipY, TipZ, PlateTip,
+  TipElasticY, TipElasticZ, PlateTipElastic,
   CentreAcceleration, CentreOfMassShift, SystemInertia, EnergyKinetic, EnergyPotential, EnergyJacobi,
   SunCosine, SlewAngle, SlewTorque, SlewPower, Pointing, FltMass, FltForce, AngularMomentum, DeployLength
 };

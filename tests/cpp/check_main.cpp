@@ -24,7 +24,6 @@
 #include "model/model.hpp"
 #include "model/modes.hpp"
 #include "model/rotation.hpp"
-#include "model/sun.hpp"
 #include "model/variables.hpp"
 
 static std::atomic<long> gAllocations{0};
@@ -68,8 +67,21 @@ struct OrbitAD {
 
 template <class S> using VecS = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 
+// Eqs. (2.3)-(2.4) as printed (a_1's sin phi read as sin rho): u_hat, the
+// direction the solar radiation travels, in F_s. Kept apart from sun.hpp's
+// geometric construction so that this path checks it.
+template <class S> Vec3<S> radiationInOrbitFrame(const OrbitElements& o, const S& theta) {
+  using std::cos; using std::sin;
+  const double r = o.ascendingNode, i = o.inclination, w = o.perigeeArgument;
+  const double a1 = std::cos(r) * std::cos(w) + std::sin(r) * std::cos(i) * std::sin(w);
+  const double a2 = std::cos(r) * std::sin(w) - std::sin(r) * std::cos(i) * std::cos(w);
+  const double a3 = std::sin(r) * std::sin(i);
+  return Vec3<S>(S(a3), -a1 * cos(theta) + a2 * sin(theta), a1 * sin(theta) + a2 * cos(theta));
+}
+
 // Deformation coordinates zeta = (eta, c) of every body, with the thermal
-// amplitudes c = (sun . body axis) / l* (Eq. 2.17) from the body's orientation.
+// amplitudes c = (u_hat . body axis) / l* (Eqs. 2.17-2.18) from the body's
+// orientation: the member bows along the radiation, away from the sun.
 template <class S>
 void bodyFrames(const Model& model, const OrbitAD& orb, const VecS<S>& q, const S& t, std::vector<Mat3<S>>& C,
                 std::vector<Vec3<S>>& o, std::vector<VecS<S>>& zeta) {
@@ -77,7 +89,7 @@ void bodyFrames(const Model& model, const OrbitAD& orb, const VecS<S>& q, const 
   C.resize(nb);
   o.resize(nb);
   zeta.resize(nb);
-  const Vec3<S> sun = attitudeMatrix(q(0), q(1), q(2)).transpose() * sunInOrbitFrame(orb.el, orb.theta(t));
+  const Vec3<S> radiation = attitudeMatrix(q(0), q(1), q(2)).transpose() * radiationInOrbitFrame(orb.el, orb.theta(t));
   for (int k : model.treeOrder()) {
     if (k == 0) {
       C[k] = Mat3<S>::Identity();
@@ -97,7 +109,7 @@ void bodyFrames(const Model& model, const OrbitAD& orb, const VecS<S>& q, const 
     const BodyModel& b = model.body(k);
     zeta[k].resize(b.shapeCount());
     for (int r = 0; r < b.modeCount(); ++r) zeta[k](r) = q(model.offset(k) + r);
-    const Vec3<S> local = C[k].transpose() * sun;
+    const Vec3<S> local = C[k].transpose() * radiation;
     for (int r = 0; r < b.thermalCount(); ++r) zeta[k](b.modeCount() + r) = local(b.thermalAxis(r)) * (1.0 / b.thermalLength());
   }
 }
