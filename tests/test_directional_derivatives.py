@@ -34,6 +34,7 @@ QUANTITIES = {
     "flt.F": r"flt\.F_\d",
     "angular_velocity": r"angular_velocity\.[xyz]",
     "tip": r".+\.tip(_[yz])?",
+    "tip_elastic": r".+\.tip_elastic(_[yz])?",
     "pointing": r"pointing\.(x|y|z|total)",
     "energy": r"energy\.(kinetic|potential|jacobi)",
 }

@@ -8,7 +8,7 @@ struct OrbitElements {
   double period = 0;             // s
   double eccentricity = 0;
   double trueAnomalyStart = 0;   // rad, at the experiment's start time
-  double ascendingNode = 0;      // rad, rho (sun geometry, Eq. 2.3)
+  double ascendingNode = 0;      // rad, rho: the sun lies at rho from the ascending node (Eq. 2.3, sun.hpp)
   double inclination = 0;        // rad, i
   double perigeeArgument = 0;    // rad, omega
   bool frozen = false;           // the fictitious theta_dot = 0 check of §3.6

@@ -210,7 +210,7 @@ void VariableTable::addParameters(const Model& model) {
   add(param("orbit.period", "s", "Keplerian period", ParameterField::Period));
   add(param("orbit.eccentricity", "", "Eccentricity", ParameterField::Eccentricity));
   add(param("orbit.true_anomaly_start", "rad", "True anomaly at the start time", ParameterField::TrueAnomalyStart));
-  add(param("orbit.ascending_node", "rad", "Longitude of the ascending node rho (Eq. 2.3)", ParameterField::AscendingNode));
+  add(param("orbit.ascending_node", "rad", "Longitude of the ascending node rho (Eq. 2.3): the sun lies at rho from the node, in the ecliptic", ParameterField::AscendingNode));
   add(param("orbit.inclination", "rad", "Inclination i to the ecliptic (Eq. 2.3)", ParameterField::Inclination));
   add(param("orbit.perigee_argument", "rad", "Argument of the perigee omega (Eq. 2.3)", ParameterField::PerigeeArgument));
   for (int k = 0; k < model.bodyCount(); ++k) {

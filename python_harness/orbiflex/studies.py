@@ -824,7 +824,8 @@ def pmc_thermal(*, workspace, orbits):
         "eccentric": (pmc_eccentric_variant(base), f"eccentricity {PMC_ECCENTRICITY:g} (Fig. 4-16)"),
     }
     sun = [f"{PV_ARRAYS[0]}.sun.{axis}" for axis in "xyz"]
-    outputs = ["orbit_count", *ATTITUDE_NAMES, "pitch_rate", *_tip_outputs(base), *sun]
+    elastic = [f"{array}.tip_elastic" for array in PV_ARRAYS]  # Eq. 4.2a alone: the arrays' tips add the thermal shape
+    outputs = ["orbit_count", *ATTITUDE_NAMES, "pitch_rate", *_tip_outputs(base), *elastic, *sun]
     results = {case: workspace.run(data, case=case, orbits=run_orbits, outputs=outputs,
                                    output_interval=PMC_OUTPUT_INTERVAL, comment=f"pmc-thermal: {text}")
                for case, (data, text) in cases.items()}
@@ -850,6 +851,10 @@ def pmc_thermal(*, workspace, orbits):
             _max_norm(results["thermal"], names) / reference, None,
             "§4.3.2: 'the stinger and the PV array radiators experience the highest increase'"
             if body.startswith(("stinger", "pv_radiator")) else ""))
+    for name in elastic:
+        comparisons.append(Comparison(
+            "thermal", f"max |{name}| (elastic part), thermal / reference [-]",
+            _max_abs(results["thermal"], name) / _max_abs(results["reference"], name)))
 
     _thermal_figure(workspace, results=results, compared="thermal", base=base, sun=sun,
                     title="PMC, thermally deformed PV arrays (Fig. 4-15) vs. reference (Fig. 4-11)")
@@ -860,6 +865,15 @@ def pmc_thermal(*, workspace, orbits):
         f"Thermal: top-level thermal: true, thermal: {{ratio: {PV_ARRAY_THERMAL_RATIO:g}}} on the four PV arrays "
         "(l* = 3,300 m), thermal strain model 'thesis' (Eq. 2.40); sun direction from the orbit elements "
         "(Eqs. 2.3-2.8, all angles 0).",
+        "The arrays bow away from the sun, along u_hat (Eq. 2.18; issue 14: they used to bow toward it). That "
+        "flips the sign of their thermal shape and of their tips (at 0.2 orbit pv_array_starboard_upper.tip "
+        "-0.0159 -> +0.0161 m) and moved the pitch at 0.2 orbit by 5e-5 deg only (-9.88505 -> -9.88501 deg; "
+        "rate -0.0237271 -> -0.0237270 deg/s; max |pitch|, |roll|, |yaw| by < 0.01 %); the thermal / reference "
+        "tip ratios changed by up to 7 % (power boom 3.26 -> 3.35, station_radiator_starboard 1.42 -> 1.52, "
+        "pv_radiator_port 22.1 -> 22.5, the arrays 409-418 -> 405-419).",
+        "tip and tip_y/z are the total deflection, elastic plus thermal; tip_elastic is Eq. 4.2a's elastic part "
+        "alone. With the thesis's strain model the arrays' elastic coordinates nearly cancel the thermal shape "
+        "(at 0.2 orbit: elastic -0.130 m, thermal +0.146 m, total +0.016 m), hence the large elastic ratios.",
         "Pitch 'at 0.2 orbit' is interpolated at 0.2 orbits flown (true anomaly / 2 pi, the thesis's abscissa).",
         "The thesis quotes no numbers for the reference and eccentric runs (Figs. 4-11, 4-16): their rows have no "
         "thesis value.",

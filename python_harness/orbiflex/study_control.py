@@ -65,6 +65,8 @@ ARRAY, BOOM = "solar_array", "solar_boom"
 #: Tip deflections epsilon_1^x (array), delta_2^y and delta_2^z (boom) of §5.4 (configs/insat2.yaml).
 INSAT_TIPS = (f"{ARRAY}.tip", f"{BOOM}.tip_y", f"{BOOM}.tip_z")
 INSAT_TIP_LABELS = ("epsilon_1^x (array)", "delta_2^y (boom)", "delta_2^z (boom)")
+#: Their elastic parts alone (Eqs. 4.1, 4.2a): the tips above are elastic plus thermal.
+INSAT_ELASTIC_TIPS = (f"{ARRAY}.tip_elastic", f"{BOOM}.tip_elastic_y", f"{BOOM}.tip_elastic_z")
 #: The three critically damped gain sets of §5.2, (K_p, K_v) in orbit-rate units (Eq. 5.5: K_v^2 = 4 K_p).
 GAIN_SETS = ((36e4, 1.2e3), (64e4, 1.6e3), (100e4, 2.0e3))
 #: §5.2 quotes the controlled errors "at the end of 0.001 orbit".
@@ -337,9 +339,19 @@ def insat2_flt(*, workspace, orbits):
         "its angles at 1/2 orbit follow the roll and yaw inertias, ~1.7x the thesis's. The appendages' libration-"
         "driven deflections (1e-9 m) are the thesis's 'order of 1e-6 cm' within an order, and ten times larger at 10 % "
         "rigidity (the quasi-static scaling). Thermally deformed (Fig. 5-12) the satellite tumbles before 0.5 orbit "
-        "as the thesis's does, but its array vibrates by 0.01 cm, not 1.7 cm, and its boom by ~1 cm, not 3.6 cm, "
-        "both measured, as the thesis's, from the thermally deformed shape (the tip outputs are elastic): not "
-        "explained.",
+        "as the thesis's does, but its array's total tip (elastic plus thermal, the tip outputs) peaks at 0.015 cm, "
+        "not 1.7 cm, and its boom's at 0.97 cm (its thermal shape, 1 cm), not 3.6 cm; the elastic parts alone "
+        "(tip_elastic, Eqs. 4.1, 4.2a; the thesis strain model loads them toward cancelling the thermal shape) peak "
+        "at 0.12 cm and 1.74 cm: not explained.",
+        "Issue 14 (the appendages now bow away from the sun, along u_hat, Eqs. 2.17-2.18; they bowed toward it): at "
+        "rest (Fig. 5-12) the response is the mirror image, pitch and every |tip| the same to 1e-10 and roll, yaw "
+        "at 1/2 orbit of opposite sign (-0.0984 -> +0.0984, +0.344 -> -0.344 deg); from 1 deg (Fig. 5-13) the "
+        "angles at 1/2 orbit moved by 0.7 % (pitch), 0.5 % (roll), 5 % (yaw, -32.4 -> -34.0 deg), the first orbit "
+        "beyond 90 deg 0.22798 -> 0.22793. Controlled, the thermal case's peak torques grew (K_p = 100 x 10^4: Q_psi "
+        "-0.0715 -> -0.0747, Q_phi -0.322 -> -0.451, |Q_lambda| 0.391 -> 0.403 N m; 36 x 10^4: -0.0247 -> -0.0279, "
+        "-0.192 -> -0.215, 0.162 -> 0.176; 64 x 10^4: -0.0452 -> -0.0484, -0.254 -> -0.318, 0.270 -> 0.282), "
+        "further from Table 5-2's roll and yaw; the boom's total delta_2^y peak is now its thermal shape at t = 0 "
+        "(0.975 cm; it was 1.15-1.46 cm), the array's rose 6-16 %.",
         "10 % rigidity: frequencies x sqrt(0.1) (with_stiffness_factor); thermal: configs/insat2_thermal.yaml "
         "(L*_1 = 0.22 %, L*_2 = 0.13 %, thermal strain model 'thesis' (Eq. 2.40), modal coordinates starting at 0). "
         "Table 5-2's first 10 %-rigidity gain reads 3.6 x 10^4, a misprint for 36 x 10^4.",
@@ -439,9 +451,10 @@ def _insat_open_loop(workspace, *, base, thermal_base, orbits):
     for slug, (data, label) in cases.items():
         flexible = any(body["kind"] in ("beam", "plate") for body in data["bodies"])
         tips = INSAT_TIPS if flexible else ()
+        elastic_tips = INSAT_ELASTIC_TIPS if data.get("thermal") else ()
         fmu = workspace.build(data, case=slug, comment=f"insat2-flt: uncontrolled, {label}")
         print(f"{workspace.name}: {slug}: {orbits:g} orbit(s)", file=sys.stderr, flush=True)
-        result = simulate(fmu, orbits=orbits, outputs=["orbit_count", *ATTITUDE_NAMES, *tips],
+        result = simulate(fmu, orbits=orbits, outputs=["orbit_count", *ATTITUDE_NAMES, *tips, *elastic_tips],
                           output_interval=INSAT_OUTPUT_INTERVAL, rtol=INSAT_OPEN_LOOP_RTOL, progress=True)
         result_to_csv(result, workspace.directory / "runs" / f"{slug}.csv")
         results[slug] = result
@@ -471,6 +484,11 @@ def _insat_open_loop(workspace, *, base, thermal_base, orbits):
             rows.append(Comparison(label, "max |delta_2| (boom), larger of y, z [cm]",
                                    _CENTIMETRES_PER_METRE * max(_max_abs(result, tip) for tip in INSAT_TIPS[1:]),
                                    thesis[1], source))
+        if elastic_tips:
+            rows.append(Comparison(label, f"max |{INSAT_TIP_LABELS[0]}|, elastic part (Eq. 4.2a) [cm]",
+                                   _CENTIMETRES_PER_METRE * _max_abs(result, elastic_tips[0])))
+            rows.append(Comparison(label, "max |delta_2| (boom), elastic part (Eq. 4.1), larger of y, z [cm]",
+                                   _CENTIMETRES_PER_METRE * max(_max_abs(result, tip) for tip in elastic_tips[1:])))
         panels = [_libration_panel({label: result}, styles=("-",))]
         if tips:
             panels.append(Panel("tip deflections", "[cm]", tuple(
