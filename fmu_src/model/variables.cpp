@@ -169,8 +169,10 @@ void VariableTable::addOutputs(const Model& model) {
                  OutputKind::TipY, k));
       add(output(b.name + ".tip_z", "m", "Total tip deflection along the beam's Z, elastic (Eq. 4.1) plus thermal (Eq. 2.17)",
                  OutputKind::TipZ, k));
-      add(output(b.name + ".tip_elastic_y", "m", "Elastic tip deflection along the beam's Y (Eq. 4.1)", OutputKind::TipElasticY, k));
-      add(output(b.name + ".tip_elastic_z", "m", "Elastic tip deflection along the beam's Z (Eq. 4.1)", OutputKind::TipElasticZ, k));
+      add(output(b.name + ".tip_elastic_y", "m", "Elastic tip deflection along the beam's Y (Eq. 4.1)",
+                 OutputKind::TipElasticY, k));
+      add(output(b.name + ".tip_elastic_z", "m", "Elastic tip deflection along the beam's Z (Eq. 4.1)",
+                 OutputKind::TipElasticZ, k));
     } else if (b.kind == BodyKind::Plate) {
       add(output(b.name + ".tip", "m",
                  "Total tip deflection of the plate's centre line y = 0, elastic (Eq. 4.2a) plus thermal (Eq. 2.18)",
@@ -210,7 +212,8 @@ void VariableTable::addParameters(const Model& model) {
   add(param("orbit.period", "s", "Keplerian period", ParameterField::Period));
   add(param("orbit.eccentricity", "", "Eccentricity", ParameterField::Eccentricity));
   add(param("orbit.true_anomaly_start", "rad", "True anomaly at the start time", ParameterField::TrueAnomalyStart));
-  add(param("orbit.ascending_node", "rad", "Longitude of the ascending node rho (Eq. 2.3): the sun lies at rho from the node, in the ecliptic", ParameterField::AscendingNode));
+  add(param("orbit.ascending_node", "rad", "Longitude of the ascending node rho (Eq. 2.3): the sun lies at rho from the node",
+            ParameterField::AscendingNode));
   add(param("orbit.inclination", "rad", "Inclination i to the ecliptic (Eq. 2.3)", ParameterField::Inclination));
   add(param("orbit.perigee_argument", "rad", "Argument of the perigee omega (Eq. 2.3)", ParameterField::PerigeeArgument));
   for (int k = 0; k < model.bodyCount(); ++k) {
