@@ -165,10 +165,10 @@ void VariableTable::addOutputs(const Model& model) {
       add(output(b.name + ".slew_power", "W", "Power the slew drive delivers (torque times slew rate)", OutputKind::SlewPower, k));
     }
     if (b.kind == BodyKind::Beam) {
-      add(output(b.name + ".tip_y", "m", "Total tip deflection along the beam's Y, elastic (Eq. 4.1) plus thermal (Eq. 2.17)",
-                 OutputKind::TipY, k));
-      add(output(b.name + ".tip_z", "m", "Total tip deflection along the beam's Z, elastic (Eq. 4.1) plus thermal (Eq. 2.17)",
-                 OutputKind::TipZ, k));
+      add(output(b.name + ".tip_y", "m",
+                 "Total tip deflection along the beam's Y, elastic (Eq. 4.1) plus thermal (Eq. 2.17)", OutputKind::TipY, k));
+      add(output(b.name + ".tip_z", "m",
+                 "Total tip deflection along the beam's Z, elastic (Eq. 4.1) plus thermal (Eq. 2.17)", OutputKind::TipZ, k));
       add(output(b.name + ".tip_elastic_y", "m", "Elastic tip deflection along the beam's Y (Eq. 4.1)",
                  OutputKind::TipElasticY, k));
       add(output(b.name + ".tip_elastic_z", "m", "Elastic tip deflection along the beam's Z (Eq. 4.1)",
