@@ -158,7 +158,7 @@ def rigid_appendages(craft):
 
 
 def _insat_variant(case, *, base, thermal_base):
-    """The configuration data of an INSAT II case."""
+    """The spacecraft of an INSAT II case."""
     if case.rigid:
         data = rigid_appendages(base)
     elif case.slug == "flexible":
