@@ -48,6 +48,7 @@ int Controller::addState(const std::string& name, const std::string& unit, const
 }
 
 void Controller::finishTable() {
+  for (const Variable& v : solver_.variables()) vars_.push_back(v);
   std::vector<int> inputs, states;
   for (std::size_t vr = 0; vr < vars_.size(); ++vr) {
     if (vars_[vr].binding == Binding::Input) inputs.push_back(static_cast<int>(vr));
@@ -99,6 +100,7 @@ void Controller::reset() {
   p_ = initialParameters_;
   x_ = initialStates_;
   std::fill(u_.begin(), u_.end(), 0.0);
+  solver_ = SolverSettings{};
   time_ = startTime_ = 0;
   initialized_ = false;
   computed_ = false;
@@ -122,6 +124,7 @@ double Controller::get(const Variable& v) {
     case Binding::State: return x_[v.index];
     case Binding::Input: return u_[v.index];
     case Binding::Parameter: return p_[v.index];
+    case Binding::Solver: return solver_.value(v);
     case Binding::Derivative: ensureComputed(); return dx_[v.index];
     case Binding::Output: ensureComputed(); return y_[v.index];
   }
@@ -140,6 +143,7 @@ void Controller::set(const Variable& v, double value) {
       p_[v.index] = value;
       parametersChanged();
       break;
+    case Binding::Solver: solver_.set(v, value); break;
     default: throw std::invalid_argument(v.name + " (" + v.causality + ") cannot be set");
   }
   computed_ = false;
@@ -162,17 +166,19 @@ void Controller::directionalDerivative(const std::vector<const Variable*>&, cons
   throw std::logic_error("the controller FMUs do not provide directional derivatives");
 }
 
-// Layout: [initialized, time, startTime, x..., u..., p...].
+// Layout: [initialized, time, startTime, x..., u..., p..., solver tolerance, solver max step].
 std::vector<double> Controller::save() const {
   std::vector<double> s{initialized_ ? 1.0 : 0.0, time_, startTime_};
   s.insert(s.end(), x_.begin(), x_.end());
   s.insert(s.end(), u_.begin(), u_.end());
   s.insert(s.end(), p_.begin(), p_.end());
+  s.push_back(solver_.tolerance);
+  s.push_back(solver_.maxStep);
   return s;
 }
 
 void Controller::restore(const std::vector<double>& s) {
-  if (s.size() != 3 + x_.size() + u_.size() + p_.size())
+  if (s.size() != 3 + x_.size() + u_.size() + p_.size() + 2)
     throw std::invalid_argument("the FMU state belongs to another model");
   initialized_ = s[0] != 0;
   time_ = s[1];
@@ -183,6 +189,9 @@ void Controller::restore(const std::vector<double>& s) {
   std::copy(it, it + u_.size(), u_.begin());
   it += u_.size();
   std::copy(it, it + p_.size(), p_.begin());
+  it += p_.size();
+  solver_.tolerance = it[0];
+  solver_.maxStep = it[1];
   computed_ = false;
   parametersChanged();
 }

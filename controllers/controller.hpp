@@ -29,6 +29,7 @@ class Controller : public Component {
   void getStates(double x[]) const override;
   void setStates(const double x[]) override;
   void getDerivatives(double dx[]) override;
+  SolverSettings solverSettings() const override { return solver_; }
   void directionalDerivative(const std::vector<const Variable*>&, const std::vector<const Variable*>&, const double[],
                              double[]) override;
   std::vector<double> save() const override;
@@ -71,6 +72,7 @@ class Controller : public Component {
   void ensureComputed();
   ComponentInfo info_;
   std::vector<Variable> vars_;
+  SolverSettings solver_;
   double time_ = 0, startTime_ = 0;
   bool initialized_ = false, computed_ = false;
 };

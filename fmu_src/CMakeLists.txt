@@ -10,6 +10,9 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
+# SUNDIALS CVODE for Co-Simulation, linked statically (Debian's libsundials-dev ships PIC .a files):
+# the FMU needs no SUNDIALS at run time.
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode)
 
 # FMI 2.0 headers as shipped by fmpy (passed in by build.sh).
 set(FMI2_HEADERS "" CACHE PATH "directory holding fmi2Functions.h")
@@ -33,13 +36,20 @@ target_include_directories(orbiflex_components PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(orbiflex_components PUBLIC orbiflex_model)
 target_compile_options(orbiflex_components PRIVATE -Wall -Wextra)
 
+# The Co-Simulation step driver (cosimulation.hpp) on CVODE.
+add_library(orbiflex_cosimulation STATIC cosimulation.cpp)
+target_link_libraries(orbiflex_cosimulation PUBLIC orbiflex_components PRIVATE SUNDIALS::cvode_static)
+target_compile_options(orbiflex_cosimulation PRIVATE -Wall -Wextra)
+
 # One generic shared library for every FMU: it reads resources/spacecraft.json,
 # or resources/controller.json for a controller.
 add_library(orbiflex_fmu SHARED fmi2_api.cpp)
 target_include_directories(orbiflex_fmu PRIVATE ${FMI2_HEADERS})
-target_link_libraries(orbiflex_fmu PRIVATE orbiflex_components)
+target_link_libraries(orbiflex_fmu PRIVATE orbiflex_cosimulation)
 target_compile_options(orbiflex_fmu PRIVATE -Wall -Wextra)
 set_target_properties(orbiflex_fmu PROPERTIES PREFIX "" OUTPUT_NAME "orbiflex" CXX_VISIBILITY_PRESET hidden)
+# The static SUNDIALS objects stay internal: only the fmi2* functions are exported by them.
+target_link_options(orbiflex_fmu PRIVATE -Wl,--exclude-libs,ALL)
 
 add_executable(orbiflex-describe tools/describe.cpp)
 target_link_libraries(orbiflex-describe PRIVATE orbiflex_components)

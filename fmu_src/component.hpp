@@ -50,7 +50,11 @@ class Component {
   virtual void setStates(const double x[]) = 0;
   virtual void getDerivatives(double dx[]) = 0;
 
-  // At a time event: apply what happens there and name the next one.
+  // solver.tolerance and solver.max_step, as set (model/variables.hpp).
+  virtual SolverSettings solverSettings() const = 0;
+
+  // At a time event: apply what happens there and name the next one. At any other time it
+  // changes nothing and names the next event after now.
   virtual EventUpdate newDiscreteStates() { return {}; }
 
   // d unknown = sum_j (d unknown / d known_j) seed_j, unknowns being

@@ -1,23 +1,27 @@
-// FMI 2.0 Model Exchange entry points: the state machine, value references,
-// logging and error handling, for any Component (component.hpp): the
-// spacecraft and the controllers alike. Only this file sees an fmi2* type;
+// FMI 2.0 Model Exchange and Co-Simulation entry points: the state machines,
+// value references, logging and error handling, for any Component
+// (component.hpp): the spacecraft and the controllers alike. Co-Simulation
+// steps are integrated by the step driver (cosimulation.hpp). Only this file sees an fmi2* type;
 // the physics lives in model/ and controllers/. Every entry point catches
 // every exception and reports it as fmi2Error through the logger (DESIGN §2).
 #include <cmath>
 #include <cstring>
 #include <exception>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "component.hpp"
+#include "cosimulation.hpp"
 #include "fmi2Functions.h"
 
 namespace {
 
 using namespace orbiflex;
 
-enum class Mode { Instantiated, Initialization, Event, ContinuousTime, Terminated, Error };
+// Event and ContinuousTime are Model Exchange's, StepComplete and StepFailed Co-Simulation's.
+enum class Mode { Instantiated, Initialization, Event, ContinuousTime, StepComplete, StepFailed, Terminated, Error };
 
 const char* modeName(Mode m) {
   switch (m) {
@@ -25,6 +29,8 @@ const char* modeName(Mode m) {
     case Mode::Initialization: return "InitializationMode";
     case Mode::Event: return "EventMode";
     case Mode::ContinuousTime: return "ContinuousTimeMode";
+    case Mode::StepComplete: return "StepComplete";
+    case Mode::StepFailed: return "StepFailed";
     case Mode::Terminated: return "Terminated";
     default: return "Error";
   }
@@ -36,6 +42,10 @@ struct Instance {
   bool loggingOn = false;
   Mode mode = Mode::Instantiated;
   std::unique_ptr<Component> component;
+  std::unique_ptr<CoSimulation> cosimulation;  // for fmi2CoSimulation only
+  // fmi2SetupExperiment's tolerance and stop time (+inf when not defined)
+  bool toleranceDefined = false;
+  double tolerance = 0, stopTime = std::numeric_limits<double>::infinity();
 
   // The message is the format string itself ('%' doubled, no arguments), so that a logger that
   // does not expand printf formats (a plain ctypes callback) still receives the whole text.
@@ -96,7 +106,8 @@ void setValue(Instance& c, const Variable& v, double value) {
   if (!std::isfinite(value)) throw FmiError("fmi2SetReal: " + v.name + " must be finite (got " + std::to_string(value) + ")");
   const std::string function = "fmi2SetReal(" + v.name + ")";
   if (v.binding == Binding::State) requireMode(c, function, {Mode::Instantiated, Mode::Initialization});
-  else if (v.binding == Binding::Parameter) requireMode(c, function, {Mode::Instantiated, Mode::Initialization, Mode::Event});
+  else if (v.binding == Binding::Parameter || v.binding == Binding::Solver)
+    requireMode(c, function, {Mode::Instantiated, Mode::Initialization, Mode::Event, Mode::StepComplete});
   else if (v.binding != Binding::Input) throw FmiError("fmi2SetReal: " + v.name + " (" + v.causality + ") cannot be set");
   c.component->set(v, value);
 }
@@ -105,6 +116,24 @@ void requireCount(const Instance& c, const char* what, size_t n) {
   const auto expected = static_cast<size_t>(c.component->stateCount());
   if (n != expected)
     throw FmiError("expected " + std::to_string(expected) + " " + what + " (got " + std::to_string(n) + ")");
+}
+
+CoSimulation& cosimulation(const Instance& c, const std::string& function) {
+  if (!c.cosimulation) throw FmiError(function + " is a Co-Simulation function (the instance is Model Exchange)");
+  return *c.cosimulation;
+}
+
+// The experiment's tolerance when fmi2SetupExperiment defined one, else solver.tolerance, and solver.max_step.
+void configureSolver(Instance& c) {
+  const SolverSettings settings = c.component->solverSettings();
+  c.cosimulation->configure(c.toleranceDefined ? c.tolerance : settings.tolerance, settings.maxStep);
+}
+
+// Whether a snapshot's mode belongs to this instance's interface.
+bool modeFits(const Instance& c, Mode m) {
+  const bool meOnly = m == Mode::Event || m == Mode::ContinuousTime;
+  const bool csOnly = m == Mode::StepComplete || m == Mode::StepFailed;
+  return c.cosimulation ? !meOnly : !csOnly;
 }
 
 // Runs body, turning any exception into fmi2Error with a logged message.
@@ -151,8 +180,10 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
   if (functions) inst->callbacks = *functions;
   inst->loggingOn = loggingOn;
   try {
-    if (fmuType != fmi2ModelExchange) throw FmiError("this FMU supports Model Exchange only");
+    if (fmuType != fmi2ModelExchange && fmuType != fmi2CoSimulation)
+      throw FmiError("fmuType must be fmi2ModelExchange or fmi2CoSimulation (got " + std::to_string(fmuType) + ")");
     inst->component = makeComponent(resourcePath(fmuResourceLocation));
+    if (fmuType == fmi2CoSimulation) inst->cosimulation = std::make_unique<CoSimulation>(*inst->component);
     inst->log(fmi2OK, "logAll", "instantiated " + inst->component->info().name + " with " +
                                     std::to_string(inst->component->stateCount()) + " continuous states");
     return inst.release();
@@ -166,11 +197,19 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
 
 void fmi2FreeInstance(fmi2Component c) { delete static_cast<Instance*>(c); }
 
-fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean, fmi2Real, fmi2Real startTime, fmi2Boolean, fmi2Real) {
+fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance, fmi2Real startTime,
+                               fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
   return guarded(c, "fmi2SetupExperiment", [&](Instance& inst) {
     requireMode(inst, "fmi2SetupExperiment", {Mode::Instantiated});
     if (!std::isfinite(startTime)) throw FmiError("startTime must be finite");
+    if (toleranceDefined && !(tolerance > 0 && tolerance < 1))
+      throw FmiError("tolerance must be > 0 and < 1 (got " + std::to_string(tolerance) + ")");
+    if (stopTimeDefined && !(std::isfinite(stopTime) && stopTime >= startTime))
+      throw FmiError("stopTime must be finite and >= startTime (got " + std::to_string(stopTime) + ")");
     inst.component->setStartTime(startTime);
+    inst.toleranceDefined = toleranceDefined;
+    inst.tolerance = tolerance;
+    inst.stopTime = stopTimeDefined ? stopTime : std::numeric_limits<double>::infinity();
     return fmi2OK;
   });
 }
@@ -188,13 +227,19 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     requireMode(inst, "fmi2ExitInitializationMode", {Mode::Initialization});
     inst.component->exitInitialization();
     inst.mode = Mode::Event;
+    if (inst.cosimulation) {
+      configureSolver(inst);
+      inst.cosimulation->start();
+      inst.mode = Mode::StepComplete;
+      inst.log(fmi2OK, "logAll", "Co-Simulation with " + inst.cosimulation->solverName());
+    }
     return fmi2OK;
   });
 }
 
 fmi2Status fmi2Terminate(fmi2Component c) {
   return guarded(c, "fmi2Terminate", [&](Instance& inst) {
-    requireMode(inst, "fmi2Terminate", {Mode::Event, Mode::ContinuousTime});
+    requireMode(inst, "fmi2Terminate", {Mode::Event, Mode::ContinuousTime, Mode::StepComplete, Mode::StepFailed});
     inst.mode = Mode::Terminated;
     return fmi2OK;
   });
@@ -203,6 +248,8 @@ fmi2Status fmi2Terminate(fmi2Component c) {
 fmi2Status fmi2Reset(fmi2Component c) {
   return guarded(c, "fmi2Reset", [&](Instance& inst) {
     inst.component->reset();
+    inst.toleranceDefined = false;
+    inst.stopTime = std::numeric_limits<double>::infinity();
     inst.mode = Mode::Instantiated;
     return fmi2OK;
   });
@@ -210,8 +257,8 @@ fmi2Status fmi2Reset(fmi2Component c) {
 
 fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
   return guarded(c, "fmi2GetReal", [&](Instance& inst) {
-    requireMode(inst, "fmi2GetReal",
-                {Mode::Instantiated, Mode::Initialization, Mode::Event, Mode::ContinuousTime, Mode::Terminated});
+    requireMode(inst, "fmi2GetReal", {Mode::Instantiated, Mode::Initialization, Mode::Event, Mode::ContinuousTime,
+                                      Mode::StepComplete, Mode::StepFailed, Mode::Terminated});
     for (size_t i = 0; i < nvr; ++i) value[i] = inst.component->get(variableAt(inst, vr[i]));
     return fmi2OK;
   });
@@ -219,8 +266,10 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
 
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
   return guarded(c, "fmi2SetReal", [&](Instance& inst) {
-    requireMode(inst, "fmi2SetReal", {Mode::Instantiated, Mode::Initialization, Mode::Event, Mode::ContinuousTime});
+    requireMode(inst, "fmi2SetReal",
+                {Mode::Instantiated, Mode::Initialization, Mode::Event, Mode::ContinuousTime, Mode::StepComplete});
     for (size_t i = 0; i < nvr; ++i) setValue(inst, variableAt(inst, vr[i]), value[i]);
+    if (inst.mode == Mode::StepComplete) configureSolver(inst);  // parameters may have changed: restart the solver
     return fmi2OK;
   });
 }
@@ -250,6 +299,8 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate* state) {
     auto* s = *state ? static_cast<Snapshot*>(*state) : new Snapshot;
     *s = Snapshot{inst.mode, inst.component->save()};
     *state = s;
+    // The solver restarts here, as it will after a restore: both continuations are the same to the last bit.
+    if (inst.cosimulation) inst.cosimulation->invalidate();
     return fmi2OK;
   });
 }
@@ -258,8 +309,11 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state) {
   return guarded(c, "fmi2SetFMUstate", [&](Instance& inst) {
     if (!state) throw FmiError("the FMU state is null");
     const auto* s = static_cast<Snapshot*>(state);
+    if (!modeFits(inst, s->mode))
+      throw FmiError(std::string("the FMU state was taken in ") + modeName(s->mode) + ", which this instance's interface does not have");
     inst.component->restore(s->state);
     inst.mode = s->mode;
+    if (inst.cosimulation) inst.cosimulation->invalidate();
     return fmi2OK;
   });
 }
@@ -303,7 +357,8 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size
     if (count < 2) throw FmiError("serialized FMU state is truncated");
     std::vector<double> v(count);
     std::memcpy(v.data(), bytes, count * sizeof(double));
-    const bool modeValid = v[0] == std::floor(v[0]) && v[0] >= 0 && v[0] <= static_cast<double>(Mode::Terminated);
+    const bool modeValid = v[0] == std::floor(v[0]) && v[0] >= 0 && v[0] <= static_cast<double>(Mode::Terminated) &&
+                           modeFits(inst, static_cast<Mode>(static_cast<int>(v[0])));
     if (!modeValid || !(v[1] >= 0 && v[1] == std::floor(v[1]) && v[1] <= static_cast<double>(count - 2)))
       throw FmiError("serialized FMU state is malformed or truncated");
     const auto n = static_cast<size_t>(v[1]);
@@ -324,12 +379,12 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
                                         const fmi2ValueReference vKnown[], size_t nKnown, const fmi2Real dvKnown[],
                                         fmi2Real dvUnknown[]) {
   return guarded(c, "fmi2GetDirectionalDerivative", [&](Instance& inst) {
-    requireMode(inst, "fmi2GetDirectionalDerivative",
-                {Mode::Initialization, Mode::Event, Mode::ContinuousTime, Mode::Terminated});
+    requireMode(inst, "fmi2GetDirectionalDerivative", {Mode::Initialization, Mode::Event, Mode::ContinuousTime,
+                                                       Mode::StepComplete, Mode::StepFailed, Mode::Terminated});
     std::vector<const Variable*> unknowns, knowns;
     for (size_t i = 0; i < nUnknown; ++i) {
       const Variable& v = variableAt(inst, vUnknown[i]);
-      if (v.binding != Binding::Derivative && v.binding != Binding::Output)
+      if (v.binding != Binding::Derivative && v.binding != Binding::Output && v.binding != Binding::State)
         throw FmiError("unknown " + v.name + " (" + v.causality + ") is neither a state derivative nor an output");
       unknowns.push_back(&v);
     }
@@ -437,6 +492,103 @@ fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real nominals[
     for (const Variable& v : inst.component->variables())
       if (v.binding == Binding::State) nominals[i++] = std::isfinite(v.nominal) ? v.nominal : 1.0;
     return fmi2OK;
+  });
+}
+
+// ---- Co-Simulation
+
+// Inputs are held constant over a step (canInterpolateInputs="false", maxOutputDerivativeOrder="0").
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference[], size_t nvr, const fmi2Integer[],
+                                       const fmi2Real[]) {
+  return guarded(c, "fmi2SetRealInputDerivatives", [&](Instance& inst) {
+    cosimulation(inst, "fmi2SetRealInputDerivatives");
+    if (nvr > 0) throw FmiError("the FMU cannot interpolate inputs (canInterpolateInputs=\"false\"): inputs are held over a step");
+    return fmi2OK;
+  });
+}
+
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference[], size_t nvr, const fmi2Integer[],
+                                        fmi2Real[]) {
+  return guarded(c, "fmi2GetRealOutputDerivatives", [&](Instance& inst) {
+    cosimulation(inst, "fmi2GetRealOutputDerivatives");
+    if (nvr > 0) throw FmiError("the FMU provides no output derivatives (maxOutputDerivativeOrder=\"0\")");
+    return fmi2OK;
+  });
+}
+
+// Integrates from the current communication point (the instance's time) by communicationStepSize.
+// Bad arguments: fmi2Error, nothing changed. A failed integration: fmi2Discard, the instance back
+// at the states and time of currentCommunicationPoint (fmi2LastSuccessfulTime), in StepFailed.
+fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
+                      fmi2Boolean) {
+  return guarded(c, "fmi2DoStep", [&](Instance& inst) {
+    CoSimulation& cs = cosimulation(inst, "fmi2DoStep");
+    requireMode(inst, "fmi2DoStep", {Mode::StepComplete});
+    const double t = cs.time(), h = communicationStepSize, tolerance = 1e-9 * std::max(1.0, std::abs(t));
+    if (!(std::isfinite(h) && h > 0)) throw FmiError("communicationStepSize must be > 0 and finite (got " + std::to_string(h) + ")");
+    if (!(std::abs(currentCommunicationPoint - t) <= tolerance))
+      throw FmiError("currentCommunicationPoint " + std::to_string(currentCommunicationPoint) +
+                     " s is not the instance's time " + std::to_string(t) + " s");
+    if (t + h > inst.stopTime + tolerance)
+      throw FmiError("the step to " + std::to_string(t + h) + " s passes the stop time " + std::to_string(inst.stopTime) +
+                     " s of fmi2SetupExperiment");
+    try {
+      cs.doStep(h);
+    } catch (const StepFailed& e) {
+      inst.mode = Mode::StepFailed;
+      inst.log(fmi2Discard, "logStatusError", "fmi2DoStep from t = " + std::to_string(t) + " s by " + std::to_string(h) +
+                                                  " s failed; the instance stays at t = " + std::to_string(t) + " s: " + e.what());
+      return fmi2Discard;
+    }
+    return fmi2OK;
+  });
+}
+
+fmi2Status fmi2CancelStep(fmi2Component c) {
+  return guarded(c, "fmi2CancelStep", [&](Instance& inst) -> fmi2Status {
+    cosimulation(inst, "fmi2CancelStep");
+    throw FmiError("no step is pending: fmi2DoStep runs synchronously (canRunAsynchronuously=\"false\")");
+  });
+}
+
+fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind, fmi2Status*) {
+  return guarded(c, "fmi2GetStatus", [&](Instance& inst) -> fmi2Status {
+    cosimulation(inst, "fmi2GetStatus");
+    throw FmiError("no step is pending: fmi2DoStep runs synchronously, its return value is its status");
+  });
+}
+
+fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind kind, fmi2Real* value) {
+  return guarded(c, "fmi2GetRealStatus", [&](Instance& inst) {
+    CoSimulation& cs = cosimulation(inst, "fmi2GetRealStatus");
+    if (kind != fmi2LastSuccessfulTime) throw FmiError("the only Real status is fmi2LastSuccessfulTime (got kind " + std::to_string(kind) + ")");
+    if (!value) throw FmiError("the value pointer is null");
+    *value = cs.time();
+    return fmi2OK;
+  });
+}
+
+fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind kind, fmi2Integer*) {
+  return guarded(c, "fmi2GetIntegerStatus", [&](Instance& inst) -> fmi2Status {
+    cosimulation(inst, "fmi2GetIntegerStatus");
+    throw FmiError("there is no Integer status (got kind " + std::to_string(kind) + ")");
+  });
+}
+
+fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind kind, fmi2Boolean* value) {
+  return guarded(c, "fmi2GetBooleanStatus", [&](Instance& inst) {
+    cosimulation(inst, "fmi2GetBooleanStatus");
+    if (kind != fmi2Terminated) throw FmiError("the only Boolean status is fmi2Terminated (got kind " + std::to_string(kind) + ")");
+    if (!value) throw FmiError("the value pointer is null");
+    *value = fmi2False;  // the model never asks to end the simulation
+    return fmi2OK;
+  });
+}
+
+fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind kind, fmi2String*) {
+  return guarded(c, "fmi2GetStringStatus", [&](Instance& inst) -> fmi2Status {
+    cosimulation(inst, "fmi2GetStringStatus");
+    throw FmiError("no step is pending (fmi2PendingStatus, kind " + std::to_string(kind) + "): fmi2DoStep runs synchronously");
   });
 }
 

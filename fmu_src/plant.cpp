@@ -57,6 +57,7 @@ void Plant::reset() {
   refreshModel();
   x_ = model_->initialState();
   inputs_ = Inputs{};
+  solver_ = SolverSettings{};
   time_ = startTime_ = 0;
   pendingEvent_ = 0;
   processedEvent_ = -1;
@@ -104,6 +105,7 @@ double Plant::get(const Variable& v) {
     case Binding::State: return x_(v.index);
     case Binding::Input: return v.index < 3 ? inputs_.generalizedTorque(v.index) : inputs_.bodyTorque(v.index - 3);
     case Binding::Parameter: return parameter(spacecraft_, v);
+    case Binding::Solver: return solver_.value(v);
     case Binding::Derivative: {
       evaluateModel();
       const int n = model_->coordinateCount();
@@ -131,6 +133,7 @@ void Plant::set(const Variable& v, double value) {
       parameter(spacecraft_, v) = value;
       modelStale_ = true;
       break;
+    case Binding::Solver: solver_.set(v, value); break;
     default: throw std::invalid_argument(v.name + " (" + v.causality + ") cannot be set");
   }
   evaluated_ = false;
@@ -188,11 +191,13 @@ void Plant::directionalDerivative(const std::vector<const Variable*>& unknowns,
     throw std::runtime_error("the directional derivative of the equations of motion is not finite");
   for (std::size_t i = 0; i < unknowns.size(); ++i) {
     const Variable& v = *unknowns[i];
-    result[i] = v.binding == Binding::Derivative ? tangent_->stateDerivative()(v.index) : tangent_->output(*model_, v);
+    if (v.binding == Binding::State) result[i] = stateSeed_(v.index);  // a state as an output
+    else result[i] = v.binding == Binding::Derivative ? tangent_->stateDerivative()(v.index) : tangent_->output(*model_, v);
   }
 }
 
-// Layout: [initialized, time, startTime, pendingEvent, processedEvent, x..., inputs(6), parameters...].
+// Layout: [initialized, time, startTime, pendingEvent, processedEvent, x..., inputs(6), parameters...,
+// solver tolerance, solver max step].
 std::vector<double> Plant::save() const {
   std::vector<double> s{initialized_ ? 1.0 : 0.0, time_, startTime_, pendingEvent_, processedEvent_};
   s.insert(s.end(), x_.data(), x_.data() + x_.size());
@@ -200,6 +205,8 @@ std::vector<double> Plant::save() const {
   for (int i = 0; i < 3; ++i) s.push_back(inputs_.bodyTorque(i));
   for (const Variable& v : variables_->all())
     if (v.binding == Binding::Parameter) s.push_back(parameter(spacecraft_, v));
+  s.push_back(solver_.tolerance);
+  s.push_back(solver_.maxStep);
   return s;
 }
 
@@ -207,9 +214,10 @@ void Plant::restore(const std::vector<double>& s) {
   std::size_t parameters = 0;
   for (const Variable& v : variables_->all()) parameters += v.binding == Binding::Parameter;
   const std::size_t nx = x_.size();
-  if (s.size() != 5 + nx + 6 + parameters)
+  const std::size_t expected = 5 + nx + 6 + parameters + 2;
+  if (s.size() != expected)
     throw std::invalid_argument("the FMU state belongs to another model (" + std::to_string(s.size()) +
-                                " numbers, expected " + std::to_string(5 + nx + 6 + parameters) + ")");
+                                " numbers, expected " + std::to_string(expected) + ")");
   initialized_ = s[0] != 0;
   time_ = s[1];
   startTime_ = s[2];
@@ -221,6 +229,8 @@ void Plant::restore(const std::vector<double>& s) {
   std::size_t k = 11 + nx;
   for (const Variable& v : variables_->all())
     if (v.binding == Binding::Parameter) parameter(spacecraft_, v) = s[k++];
+  solver_.tolerance = s[k];
+  solver_.maxStep = s[k + 1];
   modelStale_ = true;
   refreshModel();
 }

@@ -32,6 +32,7 @@ class Plant : public Component {
   void getStates(double x[]) const override;
   void setStates(const double x[]) override;
   void getDerivatives(double dx[]) override;
+  SolverSettings solverSettings() const override { return solver_; }
   EventUpdate newDiscreteStates() override;
   void directionalDerivative(const std::vector<const Variable*>& unknowns, const std::vector<const Variable*>& knowns,
                              const double seed[], double result[]) override;
@@ -54,6 +55,7 @@ class Plant : public Component {
   std::unique_ptr<TangentModel> tangent_;  // of the current Model, made by the first directional derivative
   Eigen::VectorXd x_, stateSeed_; // (q, q_dot), and a direction in it
   Inputs inputs_;
+  SolverSettings solver_;
   double time_ = 0, startTime_ = 0;
   double pendingEvent_ = 0;       // next time event (deployment start or stop), since start
   double processedEvent_ = -1;    // the last one whose impulse was applied

@@ -92,20 +92,32 @@ def render(table: dict) -> str:
         "variableNamingConvention": "structured",
         "numberOfEventIndicators": "0",
     })
-    ET.SubElement(root, "ModelExchange", {
+    common = {
         "modelIdentifier": "orbiflex",
         "canGetAndSetFMUstate": "true",
         "canSerializeFMUstate": "true",
         "providesDirectionalDerivative": "true" if table.get("provides_directional_derivative") else "false",
         "canNotUseMemoryManagementFunctions": "true",
+    }
+    ET.SubElement(root, "ModelExchange", common)
+    # Co-Simulation: the same binary integrates with its embedded CVODE (fmu_src/cosimulation.hpp),
+    # any step size, inputs held over a step.
+    ET.SubElement(root, "CoSimulation", {
+        **common,
+        "canHandleVariableCommunicationStepSize": "true",
+        "canInterpolateInputs": "false",
+        "maxOutputDerivativeOrder": "0",
+        "canRunAsynchronuously": "false",
+        "canBeInstantiatedOnlyOncePerProcess": "false",
     })
     units = _units(table)
     root.append(_unit_definitions({v["unit"] for v in variables if v["unit"]}, units))
     cats = ET.SubElement(root, "LogCategories")
     ET.SubElement(cats, "Category", name="logStatusError", description="Errors")
     ET.SubElement(cats, "Category", name="logAll", description="Everything")
+    tolerance = next(v["start"] for v in variables if v["name"] == "solver.tolerance")
     ET.SubElement(root, "DefaultExperiment", startTime="0.0", stopTime=_fmt(table["period"]),
-                  tolerance="1e-08", stepSize=_fmt(table["output_interval"]))
+                  tolerance=_fmt(tolerance), stepSize=_fmt(table["output_interval"]))
 
     mv = ET.SubElement(root, "ModelVariables")
     for v in variables:
@@ -135,7 +147,8 @@ def render(table: dict) -> str:
     derivatives = [v for v in variables if "derivative_of" in v]
     _unknowns(ms, "Outputs", outputs, "dependencies")
     _unknowns(ms, "Derivatives", derivatives, "dependencies")
-    initial = sorted(outputs + derivatives, key=lambda v: v["vr"])
+    # States are outputs too (with an exact start value, so not initial unknowns).
+    initial = sorted([v for v in outputs if v["initial"] != "exact"] + derivatives, key=lambda v: v["vr"])
     _unknowns(ms, "InitialUnknowns", initial, "initial_dependencies")
     ET.indent(root)
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"

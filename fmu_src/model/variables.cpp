@@ -58,13 +58,31 @@ Variable makeVariable(Binding binding, const std::string& name, const std::strin
   v.variability = "continuous";
   switch (binding) {
     case Binding::Time: v.causality = "independent"; break;
-    case Binding::State: v.causality = "local"; v.initial = "exact"; break;
+    case Binding::State: v.causality = "output"; v.initial = "exact"; break;  // every state an output too
     case Binding::Derivative: v.causality = "local"; break;
     case Binding::Input: v.causality = "input"; v.start = 0.0; break;
     case Binding::Output: v.causality = "output"; break;
-    case Binding::Parameter: v.causality = "parameter"; v.variability = "tunable"; v.initial = "exact"; break;
+    case Binding::Parameter:
+    case Binding::Solver: v.causality = "parameter"; v.variability = "tunable"; v.initial = "exact"; break;
   }
   return v;
+}
+
+std::vector<Variable> SolverSettings::variables() const {
+  std::vector<Variable> vars{
+      makeVariable(Binding::Solver, "solver.tolerance", "",
+                   "Relative tolerance of the Co-Simulation solver when the experiment defines none", 0),
+      makeVariable(Binding::Solver, "solver.max_step", "s", "Largest internal step of the Co-Simulation solver (0: unlimited)", 1)};
+  for (Variable& v : vars) v.start = value(v);
+  return vars;
+}
+
+void SolverSettings::set(const Variable& v, double value) {
+  if (v.index == 0 && !(value > 0 && value < 1))
+    throw std::invalid_argument(v.name + " must be > 0 and < 1 (got " + std::to_string(value) + ")");
+  if (v.index == 1 && !(value >= 0))
+    throw std::invalid_argument(v.name + " must be >= 0 (got " + std::to_string(value) + ")");
+  (v.index == 0 ? tolerance : maxStep) = value;
 }
 
 VariableTable::VariableTable(const Model& model) : n_(model.coordinateCount()) {
@@ -247,6 +265,7 @@ void VariableTable::addParameters(const Model& model) {
   Spacecraft sc = model.spacecraft();
   for (Variable& v : vars_)
     if (v.binding == Binding::Parameter) v.start = parameter(sc, v);
+  for (const Variable& v : SolverSettings{}.variables()) add(v);
 }
 
 void VariableTable::addDependencies(const Model& model) {

@@ -12,7 +12,8 @@
 
 namespace orbiflex {
 
-enum class Binding { Time, State, Derivative, Input, Output, Parameter };
+// Solver: a setting of the Co-Simulation solver (SolverSettings), a tunable parameter of every component.
+enum class Binding { Time, State, Derivative, Input, Output, Parameter, Solver };
 
 enum class OutputKind {
   TrueAnomaly, OrbitCount, AngularVelocity, AngularAcceleration, AngularAccelerationMicroG, TipY, TipZ, PlateTip,
@@ -42,10 +43,24 @@ struct Variable {
 };
 
 // A variable with the FMI attributes its binding implies: time (independent),
-// a state (local, exact start) or its derivative (local), an input (start 0),
+// a state (an output, exact start) or its derivative (local), an input (start 0),
 // an output, a tunable parameter (exact start); index as Variable::index.
 Variable makeVariable(Binding binding, const std::string& name, const std::string& unit,
                       const std::string& description, int index = 0);
+
+// The Co-Simulation solver's settings (../cosimulation.hpp), the parameters solver.tolerance (relative;
+// used when fmi2SetupExperiment defines no tolerance; the DefaultExperiment's tolerance) and
+// solver.max_step [s] (the largest internal step, 0 = unlimited) of every component's table. Model
+// Exchange ignores them.
+struct SolverSettings {
+  double tolerance = 1e-8;
+  double maxStep = 0;
+  // The two variables (Binding::Solver, index 0 and 1) with these values as start values.
+  std::vector<Variable> variables() const;
+  double value(const Variable& v) const { return v.index == 0 ? tolerance : maxStep; }
+  // Throws std::invalid_argument naming the variable unless 0 < tolerance < 1 and max_step >= 0.
+  void set(const Variable& v, double value);
+};
 
 class VariableTable {
  public:

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
       if (std::isfinite(v.start)) j["start"] = v.start;
       if (std::isfinite(v.nominal)) j["nominal"] = v.nominal;
       if (v.derivativeOf >= 0) j["derivative_of"] = v.derivativeOf;
+      if (v.binding == Binding::State) j["dependencies"] = {vr};  // a state as an output is itself
       if (v.binding == Binding::Output || v.binding == Binding::Derivative) {
         j["dependencies"] = v.dependencies;
         j["initial_dependencies"] = v.initialDependencies;

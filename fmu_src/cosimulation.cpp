@@ -1,0 +1,265 @@
+#include "cosimulation.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_config.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace orbiflex {
+
+namespace {
+// Two times closer than this (relative) are the same instant: the step end, an event.
+double sameInstant(double t) { return 1e-12 * std::max(1.0, std::abs(t)); }
+}  // namespace
+
+struct CoSimulation::Solver {
+  explicit Solver(Component& c) : component(c) {
+    const auto& vars = c.variables();
+    for (const Variable& v : vars) {
+      if (v.binding == Binding::Time) timeVariable = &v;
+      if (v.binding == Binding::Input) inputs.push_back(&v);
+    }
+    n = c.stateCount();
+    states.resize(n);
+    derivatives.resize(n);
+    nominals.assign(n, 1.0);
+    for (const Variable& v : vars) {
+      if (v.binding == Binding::State && std::isfinite(v.nominal)) nominals[v.index] = v.nominal;
+      if (v.binding == Binding::State) states[v.index] = &v;
+      if (v.binding == Binding::Derivative) derivatives[v.index] = &v;
+    }
+    heldInputs.assign(inputs.size(), std::numeric_limits<double>::quiet_NaN());
+    seed.assign(n, 0.0);
+    if (SUNContext_Create(nullptr, &context) != 0) throw std::runtime_error("SUNDIALS context creation failed");
+    if (n > 0) {
+      y = N_VNew_Serial(n, context);
+      absoluteTolerance = N_VNew_Serial(n, context);
+    }
+  }
+  ~Solver() {
+    free();
+    if (y) N_VDestroy(y);
+    if (absoluteTolerance) N_VDestroy(absoluteTolerance);
+    SUNContext_Free(&context);
+  }
+  void free() {
+    if (memory) CVodeFree(&memory);
+    if (linearSolver) SUNLinSolFree(linearSolver);
+    if (matrix) SUNMatDestroy(matrix);
+    if (nonlinearSolver) SUNNonlinSolFree(nonlinearSolver);
+    memory = nullptr;
+    linearSolver = nullptr;
+    matrix = nullptr;
+    nonlinearSolver = nullptr;
+  }
+
+  // dx/dt of the component at (t, x): CVODE's right-hand side. A failure of the equations of
+  // motion is recoverable (CVODE retries with a smaller step); its message is kept for the report.
+  static int rhs(double t, N_Vector y, N_Vector dy, void* self) {
+    auto& s = *static_cast<Solver*>(self);
+    ++s.counters.rhs;
+    try {
+      s.component.setTime(t);
+      s.component.setStates(N_VGetArrayPointer(y));
+      s.component.getDerivatives(N_VGetArrayPointer(dy));
+      for (int i = 0; i < s.n; ++i)
+        if (!std::isfinite(NV_Ith_S(dy, i))) throw std::runtime_error("the state derivatives are not finite at t = " + std::to_string(t) + " s");
+      return 0;
+    } catch (const std::exception& e) {
+      s.componentError = e.what();
+      return 1;
+    }
+  }
+
+  // The exact Jacobian d(dx/dt)/dx, one column (a directional derivative in the direction of one
+  // state) at a time: n evaluations of the equations of motion on dual numbers.
+  static int jacobian(double t, N_Vector y, N_Vector, SUNMatrix J, void* self, N_Vector, N_Vector, N_Vector) {
+    auto& s = *static_cast<Solver*>(self);
+    ++s.counters.jacobians;
+    try {
+      s.component.setTime(t);
+      s.component.setStates(N_VGetArrayPointer(y));
+      for (int j = 0; j < s.n; ++j) {
+        s.seed[j] = 1.0;
+        s.component.directionalDerivative(s.derivatives, s.states, s.seed.data(), SUNDenseMatrix_Column(J, j));
+        s.seed[j] = 0.0;
+      }
+      return 0;
+    } catch (const std::exception& e) {
+      s.componentError = e.what();
+      return 1;
+    }
+  }
+
+  static void errorHandler(int, const char*, const char* function, char* message, void* self) {
+    static_cast<Solver*>(self)->solverError = std::string(function) + ": " + message;
+  }
+
+  void check(int flag, const char* what) const {
+    if (flag < 0) throw std::runtime_error(std::string("SUNDIALS ") + what + " failed (" + CVodeGetReturnFlagName(flag) + ")");
+  }
+
+  // Creates CVODE at (t, y) with the configured method and tolerances.
+  void create(double t) {
+    free();
+    memory = CVodeCreate(method == Method::Adams ? CV_ADAMS : CV_BDF, context);
+    if (!memory) throw std::runtime_error("CVodeCreate failed");
+    check(CVodeInit(memory, rhs, t, y), "CVodeInit");
+    check(CVodeSetUserData(memory, this), "CVodeSetUserData");
+    check(CVodeSetErrHandlerFn(memory, errorHandler, this), "CVodeSetErrHandlerFn");
+    for (int i = 0; i < n; ++i) NV_Ith_S(absoluteTolerance, i) = relativeTolerance * nominals[i];
+    check(CVodeSVtolerances(memory, relativeTolerance, absoluteTolerance), "CVodeSVtolerances");
+    check(CVodeSetMaxStep(memory, maxStep), "CVodeSetMaxStep");
+    check(CVodeSetMaxNumSteps(memory, -1), "CVodeSetMaxNumSteps");  // a communication step may be an orbit
+    if (method == Method::Adams) {
+      nonlinearSolver = SUNNonlinSol_FixedPoint(y, 0, context);
+      check(CVodeSetNonlinearSolver(memory, nonlinearSolver), "CVodeSetNonlinearSolver");
+    } else {
+      matrix = SUNDenseMatrix(n, n, context);
+      linearSolver = SUNLinSol_Dense(y, matrix, context);
+      check(CVodeSetLinearSolver(memory, linearSolver, matrix), "CVodeSetLinearSolver");
+      if (method == Method::Bdf && component.info().providesDirectionalDerivative)
+        check(CVodeSetJacFn(memory, jacobian), "CVodeSetJacFn");
+    }
+  }
+
+  long solverSteps() const {
+    long steps = 0;
+    if (memory) CVodeGetNumSteps(memory, &steps);
+    return steps;
+  }
+
+  Component& component;
+  const Variable* timeVariable = nullptr;
+  std::vector<const Variable*> inputs, states, derivatives;
+  std::vector<double> nominals, heldInputs, seed;
+  int n = 0;
+  Method method = Method::Adams;
+  double relativeTolerance = 1e-8, maxStep = 0;
+  double nextEvent = std::numeric_limits<double>::infinity();  // absolute time
+  bool restartNeeded = true;
+  long stepsBefore = 0;  // internal steps of the CVODE runs before the current one
+  Counters counters;
+  std::string componentError, solverError;
+
+  SUNContext context = nullptr;
+  N_Vector y = nullptr, absoluteTolerance = nullptr;
+  void* memory = nullptr;
+  SUNMatrix matrix = nullptr;
+  SUNLinearSolver linearSolver = nullptr;
+  SUNNonlinearSolver nonlinearSolver = nullptr;
+};
+
+CoSimulation::CoSimulation(Component& component) : component_(component), solver_(std::make_unique<Solver>(component)) {}
+
+CoSimulation::~CoSimulation() = default;
+
+void CoSimulation::configure(double relativeTolerance, double maxStep) {
+  if (!(relativeTolerance > 0 && relativeTolerance < 1))
+    throw std::invalid_argument("the relative tolerance must be > 0 and < 1 (got " + std::to_string(relativeTolerance) + ")");
+  if (!(maxStep >= 0 && std::isfinite(maxStep)))
+    throw std::invalid_argument("the largest internal step must be >= 0 and finite (got " + std::to_string(maxStep) + ")");
+  solver_->relativeTolerance = relativeTolerance;
+  solver_->maxStep = maxStep;
+  invalidate();
+}
+
+void CoSimulation::setMethod(Method method) {
+  solver_->method = method;
+  invalidate();
+}
+
+void CoSimulation::start() {
+  solver_->counters = Counters{};
+  solver_->stepsBefore = 0;
+  solver_->free();
+  restart();
+}
+
+void CoSimulation::invalidate() { solver_->restartNeeded = true; }
+
+double CoSimulation::time() const { return component_.get(*solver_->timeVariable); }
+
+// Applies the events due now, learns the next one and (re)starts CVODE at the current states.
+void CoSimulation::restart() {
+  Solver& s = *solver_;
+  const EventUpdate update = component_.newDiscreteStates();
+  s.nextEvent = std::isfinite(update.nextEventTime) ? component_.startTime() + update.nextEventTime
+                                                     : std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < s.inputs.size(); ++i) s.heldInputs[i] = component_.get(*s.inputs[i]);
+  s.restartNeeded = false;
+  if (s.n == 0) return;
+  s.stepsBefore += s.solverSteps();
+  component_.getStates(N_VGetArrayPointer(s.y));
+  s.create(time());
+}
+
+// One CVODE run from the current time to `target` (<= the next event), stopping exactly there.
+void CoSimulation::integrateTo(double target) {
+  Solver& s = *solver_;
+  if (s.n > 0) {
+    s.componentError.clear();
+    s.solverError.clear();
+    s.check(CVodeSetStopTime(s.memory, target), "CVodeSetStopTime");
+    double reached = time();
+    const int flag = CVode(s.memory, target, s.y, &reached, CV_NORMAL);
+    if (flag < 0) {
+      std::string message = "CVODE failed at t = " + std::to_string(reached) + " s (" + CVodeGetReturnFlagName(flag) + ")";
+      if (!s.solverError.empty()) message += ": " + s.solverError;
+      if (!s.componentError.empty()) message += "; the model reported: " + s.componentError;
+      throw StepFailed(message);
+    }
+    component_.setStates(N_VGetArrayPointer(s.y));
+  }
+  component_.setTime(target);
+}
+
+void CoSimulation::doStep(double step) {
+  if (!(step > 0 && std::isfinite(step)))
+    throw std::invalid_argument("the communication step must be > 0 and finite (got " + std::to_string(step) + ")");
+  Solver& s = *solver_;
+  const std::vector<double> saved = component_.save();  // the last good state, for a failure
+  try {
+    for (std::size_t i = 0; i < s.inputs.size() && !s.restartNeeded; ++i)
+      s.restartNeeded = component_.get(*s.inputs[i]) != s.heldInputs[i];
+    if (s.restartNeeded) restart();
+    const double end = time() + step;
+    for (double t = time(); end - t > sameInstant(end); t = time()) {
+      const bool eventFirst = s.nextEvent < end - sameInstant(end);
+      integrateTo(eventFirst ? s.nextEvent : end);
+      if (eventFirst || std::abs(s.nextEvent - end) <= sameInstant(end)) restart();  // apply the event
+    }
+    component_.setTime(end);
+  } catch (const std::exception& e) {
+    component_.restore(saved);
+    invalidate();
+    if (dynamic_cast<const StepFailed*>(&e)) throw;
+    throw StepFailed(e.what());
+  }
+}
+
+std::string CoSimulation::solverName() const {
+  std::string name = std::string("SUNDIALS CVODE ") + SUNDIALS_VERSION;
+  switch (solver_->method) {
+    case Method::Adams: return name + ", Adams-Moulton, functional iteration";
+    case Method::Bdf:
+      return name + ", BDF, Newton iteration, " +
+             (component_.info().providesDirectionalDerivative ? "exact Jacobian" : "difference-quotient Jacobian");
+    case Method::BdfDifferenceQuotients: return name + ", BDF, Newton iteration, difference-quotient Jacobian";
+  }
+  return name;
+}
+
+CoSimulation::Counters CoSimulation::counters() const {
+  Counters c = solver_->counters;
+  c.steps = solver_->stepsBefore + solver_->solverSteps();
+  return c;
+}
+
+}  // namespace orbiflex
