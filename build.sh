@@ -8,7 +8,7 @@ cd "$(dirname "$0")"
 mode="${1:-all}"
 case "$mode" in all|fmus|test) ;; *) echo "usage: ./build.sh [fmus|test]" >&2; exit 2 ;; esac
 
-DEBIAN_PACKAGES=(g++ cmake make libeigen3-dev nlohmann-json3-dev python3-pip)
+DEBIAN_PACKAGES=(g++ cmake make libeigen3-dev nlohmann-json3-dev libsundials-dev python3-pip)
 
 install_dependencies() {
   local missing=()
