@@ -54,6 +54,9 @@ target_link_options(orbiflex_fmu PRIVATE -Wl,--exclude-libs,ALL)
 add_executable(orbiflex-describe tools/describe.cpp)
 target_link_libraries(orbiflex-describe PRIVATE orbiflex_components)
 
+add_executable(orbiflex-cosim-benchmark tools/cosim_benchmark.cpp)
+target_link_libraries(orbiflex-cosim-benchmark PRIVATE orbiflex_cosimulation)
+
 # C++ checks of the physics (run by pytest through tests/test_cpp_core.py).
 add_executable(orbiflex-check ${CMAKE_CURRENT_SOURCE_DIR}/../tests/cpp/check_main.cpp)
 target_link_libraries(orbiflex-check PRIVATE orbiflex_model)

@@ -81,7 +81,6 @@ struct CoSimulation::Solver {
   // state) at a time: n evaluations of the equations of motion on dual numbers.
   static int jacobian(double t, N_Vector y, N_Vector, SUNMatrix J, void* self, N_Vector, N_Vector, N_Vector) {
     auto& s = *static_cast<Solver*>(self);
-    ++s.counters.jacobians;
     try {
       s.component.setTime(t);
       s.component.setStates(N_VGetArrayPointer(y));
@@ -129,10 +128,12 @@ struct CoSimulation::Solver {
     }
   }
 
-  long solverSteps() const {
-    long steps = 0;
-    if (memory) CVodeGetNumSteps(memory, &steps);
-    return steps;
+  // Internal steps and Jacobians of the current CVODE run.
+  Counters run() const {
+    Counters c;
+    if (memory) CVodeGetNumSteps(memory, &c.steps);
+    if (linearSolver) CVodeGetNumJacEvals(memory, &c.jacobians);
+    return c;
   }
 
   Component& component;
@@ -144,8 +145,7 @@ struct CoSimulation::Solver {
   double relativeTolerance = 1e-8, maxStep = 0;
   double nextEvent = std::numeric_limits<double>::infinity();  // absolute time
   bool restartNeeded = true;
-  long stepsBefore = 0;  // internal steps of the CVODE runs before the current one
-  Counters counters;
+  Counters counters;  // right-hand sides since start(); steps and Jacobians of the CVODE runs before the current one
   std::string componentError, solverError;
 
   SUNContext context = nullptr;
@@ -177,7 +177,6 @@ void CoSimulation::setMethod(Method method) {
 
 void CoSimulation::start() {
   solver_->counters = Counters{};
-  solver_->stepsBefore = 0;
   solver_->free();
   restart();
 }
@@ -195,7 +194,9 @@ void CoSimulation::restart() {
   for (std::size_t i = 0; i < s.inputs.size(); ++i) s.heldInputs[i] = component_.get(*s.inputs[i]);
   s.restartNeeded = false;
   if (s.n == 0) return;
-  s.stepsBefore += s.solverSteps();
+  const Counters run = s.run();
+  s.counters.steps += run.steps;
+  s.counters.jacobians += run.jacobians;
   component_.getStates(N_VGetArrayPointer(s.y));
   s.create(time());
 }
@@ -258,7 +259,9 @@ std::string CoSimulation::solverName() const {
 
 CoSimulation::Counters CoSimulation::counters() const {
   Counters c = solver_->counters;
-  c.steps = solver_->stepsBefore + solver_->solverSteps();
+  const Counters run = solver_->run();
+  c.steps += run.steps;
+  c.jacobians += run.jacobians;
   return c;
 }
 

@@ -313,7 +313,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state) {
       throw FmiError(std::string("the FMU state was taken in ") + modeName(s->mode) + ", which this instance's interface does not have");
     inst.component->restore(s->state);
     inst.mode = s->mode;
-    if (inst.cosimulation) inst.cosimulation->invalidate();
+    if (inst.cosimulation) configureSolver(inst);  // the snapshot's solver settings; the solver restarts
     return fmi2OK;
   });
 }
@@ -533,7 +533,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
       throw FmiError("the step to " + std::to_string(t + h) + " s passes the stop time " + std::to_string(inst.stopTime) +
                      " s of fmi2SetupExperiment");
     try {
-      cs.doStep(h);
+      cs.doStep(currentCommunicationPoint + h - t);  // lands on the master's communication point
     } catch (const StepFailed& e) {
       inst.mode = Mode::StepFailed;
       inst.log(fmi2Discard, "logStatusError", "fmi2DoStep from t = " + std::to_string(t) + " s by " + std::to_string(h) +

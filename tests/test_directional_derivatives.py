@@ -195,7 +195,8 @@ def test_bad_references_give_errors():
         cases = [
             ([der], [plant.vr("energy.kinetic")], "known energy.kinetic (output) is neither a state nor an input"),
             ([der], [plant.vr("tipmass.mass")], "known tipmass.mass (parameter) is neither a state nor an input"),
-            ([plant.vr("pitch")], [plant.vr("pitch")], "unknown pitch (local) is neither a state derivative nor an output"),
+            ([plant.vr("tipmass.mass")], [plant.vr("pitch")],
+             "unknown tipmass.mass (parameter) is neither a state derivative nor an output"),
             ([der], [100000], "value reference 100000 does not exist"),
             ([100000], [plant.vr("pitch")], "value reference 100000 does not exist"),
         ]
@@ -205,3 +206,5 @@ def test_bad_references_give_errors():
         # still alive and consistent after the refused calls
         assert np.all(np.isfinite(plant.derivatives(plant.x0)))
         assert np.all(np.isfinite(fmu.getDirectionalDerivative([der], [plant.vr("pitch_rate")], [1.0])))
+        # a state is an output too: its derivative along a seed is the seed's component
+        assert fmu.getDirectionalDerivative([plant.vr("pitch"), plant.vr("roll")], [plant.vr("pitch")], [2.0]) == [2.0, 0.0]

@@ -1,10 +1,13 @@
 """Simulate an orbiflex FMU with fmpy, and write its result.
 
-The FMU is FMI 2.0 Model Exchange (DESIGN §1): fmpy integrates it with
-SUNDIALS CVode (or forward Euler).  :func:`simulate` runs it for a number of
-orbits, after checking every name and value it is given, and turns every
-fmpy or CVode failure into a :class:`~orbiflex.errors.SimulationError` that
-says what went wrong, when, and how to fix it.
+The FMU is FMI 2.0 Model Exchange and Co-Simulation (DESIGN §1).
+:func:`simulate` runs it as Model Exchange, integrated by fmpy's SUNDIALS
+CVode (or forward Euler); :func:`simulate_cs` as Co-Simulation, integrated
+by the FMU's own CVODE (fmu_src/cosimulation.hpp) between communication
+points.  Both run for a number of orbits, after checking every name and
+value they are given, and turn every fmpy, CVode or FMU failure into a
+:class:`~orbiflex.errors.SimulationError` that says what went wrong, when,
+and how to fix it.
 
 Everything here is in SI units, the FMU's units (DESIGN §3);
 :func:`parse_assignments` accepts ``deg`` and ``deg/s`` on the command line
@@ -35,6 +38,7 @@ __all__ = [
     "result_to_csv",
     "settable_names",
     "simulate",
+    "simulate_cs",
     "start_value",
     "variable_unit",
     "variable_units",
@@ -135,8 +139,13 @@ def continuous_state_names(model_description):
 
 
 def output_names(model_description):
-    """Names of the variables with causality ``output``, in model-description order."""
-    return [output.variable.name for output in model_description.outputs]
+    """Names of the outputs besides the continuous states, in model-description order.
+
+    Every state is an output too (causality ``output``, DESIGN §1); :func:`continuous_state_names`
+    lists those.
+    """
+    states = set(continuous_state_names(model_description))
+    return [output.variable.name for output in model_description.outputs if output.variable.name not in states]
 
 
 def settable_names(model_description):
@@ -313,55 +322,108 @@ def simulate(model, *, orbits=1.0, start_values=None, outputs=None, rtol=1e-8, o
     ConfigError, BuildError
         ``model`` is a configuration that cannot be built.
     """
-    fmu = resolve_fmu(model)
-    model_description = load_model_description(fmu)
-    model_name = model_description.modelName
-    start_values = dict(start_values or {})
-    _check_start_values(start_values, model_description=model_description)
-    recorded = list(outputs) if outputs is not None else (
-        continuous_state_names(model_description) + output_names(model_description))
-    recordable = [variable.name for variable in model_description.modelVariables]
-    _check_names(recorded, known=recordable, what="variable to record", model_name=model_name)
-    if input is not None:
-        _check_input(input, model_description=model_description)
+    experiment = _Experiment(model, orbits=orbits, start_values=start_values, outputs=outputs, rtol=rtol,
+                             output_interval=output_interval, input=input)
+    _check_solver(solver, step_size=step_size, output_interval=experiment.output_interval)
+    return experiment.run("ModelExchange", progress=progress, solver=solver, step_size=step_size)
 
-    _check_positive(orbits, name="orbits")
-    _check_positive(rtol, name="rtol")
-    period = start_values.get("orbit.period", start_value(model_description, "orbit.period"))
-    _check_positive(period, name="orbit.period")
-    experiment = model_description.defaultExperiment
-    # FMI 2.0: a missing DefaultExperiment startTime means 0.
-    start_time = float(experiment.startTime) if experiment is not None and experiment.startTime else 0.0
-    duration = orbits * period
-    stop_time = start_time + duration
-    if output_interval is None:
-        if experiment is None or experiment.stepSize is None:
-            raise SimulationError(f"{model_name} recommends no output interval (DefaultExperiment stepSize): "
-                                  "pass output_interval")
-        output_interval = min(float(experiment.stepSize), MAX_INTERVAL_FRACTION * duration)
-    _check_positive(output_interval, name="output_interval")
-    _check_solver(solver, step_size=step_size, output_interval=output_interval)
 
-    log = _FmuLog()
-    tracker = _ProgressTracker(start_time=start_time, stop_time=stop_time,
-                               show=progress and duration > PROGRESS_MIN_INTERVALS * output_interval)
-    from fmpy import simulate_fmu
+def simulate_cs(model, *, orbits=1.0, start_values=None, outputs=None, rtol=1e-8, communication_step=None,
+                progress=True, input=None):  # noqa: A002 -- fmpy's name
+    """Simulate a spacecraft FMU as Co-Simulation for a number of orbits.
 
-    try:
-        result = simulate_fmu(
-            os.fspath(fmu), start_time=start_time, stop_time=stop_time, solver=solver, step_size=step_size,
-            relative_tolerance=rtol, output_interval=output_interval, start_values=start_values,
-            output=recorded, input=input, fmi_type="ModelExchange", logger=log.callback,
-            step_finished=tracker.step_finished,
-        )
-    except Exception as exc:  # fmpy raises plain Exception, RuntimeError (CVode) and FMICallException
-        raise _simulation_failure(exc, model_name=model_name, time=tracker.time, stop_time=stop_time,
-                                  period=period, output_interval=output_interval, log=log) from exc
-    finally:
-        tracker.close()
-    for message in log.messages:
-        warnings.warn(f"{model_name}: {message}", RuntimeWarning, stacklevel=2)
-    return result
+    The FMU integrates itself with its embedded SUNDIALS CVODE between
+    communication points (fmu_src/cosimulation.hpp); fmpy samples the
+    variables at every communication point and holds the inputs over each
+    step.  The arguments are those of :func:`simulate`, but for:
+
+    Parameters
+    ----------
+    rtol : float, optional
+        Relative tolerance of the FMU's CVODE, passed in fmi2SetupExperiment
+        (absolute tolerances are ``rtol`` times the states' nominal values,
+        as in :func:`simulate`).
+    communication_step : float, optional
+        Communication step [s], also the interval of the recorded samples;
+        default the FMU's DefaultExperiment stepSize, at most a tenth of the
+        stop time.  Any step works: the FMU takes as many internal steps as
+        it needs.
+
+    Returns
+    -------
+    fmpy.simulation.SimulationResult
+        As :func:`simulate`.
+
+    Raises
+    ------
+    SimulationError
+        An argument, a start value name or value is invalid, or a step
+        failed (the message has the FMU's own, with the simulated time).
+    ConfigError, BuildError
+        ``model`` is a configuration that cannot be built.
+    """
+    experiment = _Experiment(model, orbits=orbits, start_values=start_values, outputs=outputs, rtol=rtol,
+                             output_interval=communication_step, input=input)
+    return experiment.run("CoSimulation", progress=progress)
+
+
+class _Experiment:
+    """The checked arguments of one run of an FMU, and the run itself (:func:`simulate`, :func:`simulate_cs`)."""
+
+    def __init__(self, model, *, orbits, start_values, outputs, rtol, output_interval, input):  # noqa: A002
+        fmu = resolve_fmu(model)
+        model_description = load_model_description(fmu)
+        model_name = model_description.modelName
+        start_values = dict(start_values or {})
+        _check_start_values(start_values, model_description=model_description)
+        recorded = list(outputs) if outputs is not None else (
+            continuous_state_names(model_description) + output_names(model_description))
+        recordable = [variable.name for variable in model_description.modelVariables]
+        _check_names(recorded, known=recordable, what="variable to record", model_name=model_name)
+        if input is not None:
+            _check_input(input, model_description=model_description)
+
+        _check_positive(orbits, name="orbits")
+        _check_positive(rtol, name="rtol")
+        period = start_values.get("orbit.period", start_value(model_description, "orbit.period"))
+        _check_positive(period, name="orbit.period")
+        experiment = model_description.defaultExperiment
+        # FMI 2.0: a missing DefaultExperiment startTime means 0.
+        start_time = float(experiment.startTime) if experiment is not None and experiment.startTime else 0.0
+        duration = orbits * period
+        if output_interval is None:
+            if experiment is None or experiment.stepSize is None:
+                raise SimulationError(f"{model_name} recommends no output interval (DefaultExperiment stepSize): "
+                                      "pass output_interval")
+            output_interval = min(float(experiment.stepSize), MAX_INTERVAL_FRACTION * duration)
+        _check_positive(output_interval, name="output_interval")
+        self.fmu, self.model_name, self.start_values, self.recorded, self.input = \
+            fmu, model_name, start_values, recorded, input
+        self.rtol, self.period, self.output_interval = rtol, period, output_interval
+        self.start_time, self.stop_time, self.duration = start_time, start_time + duration, duration
+
+    def run(self, fmi_type, *, progress, **solver):
+        """Simulate with fmpy as ``fmi_type``; ``solver`` holds fmpy's solver arguments (Model Exchange)."""
+        log = _FmuLog()
+        tracker = _ProgressTracker(start_time=self.start_time, stop_time=self.stop_time,
+                                   show=progress and self.duration > PROGRESS_MIN_INTERVALS * self.output_interval)
+        from fmpy import simulate_fmu
+
+        try:
+            result = simulate_fmu(
+                os.fspath(self.fmu), start_time=self.start_time, stop_time=self.stop_time,
+                relative_tolerance=self.rtol, output_interval=self.output_interval, start_values=self.start_values,
+                output=self.recorded, input=self.input, fmi_type=fmi_type, logger=log.callback,
+                step_finished=tracker.step_finished, **solver,
+            )
+        except Exception as exc:  # fmpy raises plain Exception, RuntimeError (CVode) and FMICallException
+            raise _simulation_failure(exc, model_name=self.model_name, time=tracker.time, stop_time=self.stop_time,
+                                      period=self.period, output_interval=self.output_interval, log=log) from exc
+        finally:
+            tracker.close()
+        for message in log.messages:
+            warnings.warn(f"{self.model_name}: {message}", RuntimeWarning, stacklevel=3)
+        return result
 
 
 def _check_positive(value, *, name):
