@@ -141,7 +141,7 @@ struct CoSimulation::Solver {
   std::vector<const Variable*> inputs, states, derivatives;
   std::vector<double> nominals, heldInputs, seed;
   int n = 0;
-  Method method = Method::Adams;
+  Method method = Method::BdfDifferenceQuotients;
   double relativeTolerance = 1e-8, maxStep = 0;
   double nextEvent = std::numeric_limits<double>::infinity();  // absolute time
   bool restartNeeded = true;

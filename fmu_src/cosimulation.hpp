@@ -21,18 +21,25 @@
 //   StepFailed with CVODE's message and puts the component back at the states,
 //   time and event bookkeeping it had at the start of the step.
 //
-// Method, chosen by measurement (tools/cosim_benchmark.cpp, README "How it is
-// built"): Adams-Moulton with fixed-point (functional) iteration. The
-// spacecraft's modes are undamped or lightly damped oscillations (eigenvalues
-// on or near the imaginary axis), not stiff: BDF is not stable there above
-// order 2 and so keeps to low order and small steps, while Adams runs at
-// orders up to 12 and needs no Jacobian. One pmc orbit at rtol 1e-8 (pmc,
-// 10-s communication steps): Adams 27 k steps / 53 k right-hand sides /
-// 0.23 s; BDF with the exact Jacobian (n dual-number directions per
-// Jacobian) about 3 times the steps and 4 times the wall time (numbers in the
-// README). BDF (Method::Bdf, exact Jacobian from Component::directionalDerivative
-// where the component provides it, CVODE's difference quotients otherwise)
-// stays selectable for stiff configurations and for the benchmark.
+// Method, chosen by measurement (orbiflex-cosim-benchmark, tools/cosim_benchmark.cpp): BDF with
+// Newton iteration on a dense Jacobian from CVODE's difference quotients. Internal steps and
+// right-hand sides (rhs, difference quotients included) for one orbit in 10-s communication steps
+// (insat2: one day in 60-s steps):
+//                   Adams (functional)     BDF, exact Jacobian            BDF, difference quotients
+//   pmc  rtol 1e-8   54.8 k steps  86 k rhs  57.7 k   62 k + 28.8 k dual dirs   58.5 k   92 k
+//   pmc  rtol 1e-10  90.7 k       140 k     124 k    131 k + 62 k               124 k   192 k
+//   fel  rtol 1e-8  160 k         284 k     109 k    115 k + 36 k               105 k   145 k
+//   fel  rtol 1e-10 281 k         505 k     429 k    458 k + 143 k              427 k   599 k
+//   sfu  rtol 1e-8   46.6 k        82 k      64.8 k   70 k + 11 k                63.4 k   79 k
+//   insat2 rtol 1e-8 756 k       1410 k     759 k    796 k + 152 k              726 k   904 k
+// At the default tolerance (1e-8) BDF with difference quotients is never more than 7 % dearer
+// than Adams (pmc) and takes half its rhs on the FEL and two thirds on INSAT II, presumably because
+// their fast modes let functional iteration converge only in small steps; Adams wins at 1e-10. The exact
+// Jacobian is the dearest: a dual-number direction costs about two rhs (pmc: 238 us against
+// 115 us, orbiflex-check tangent-bench / bench), and CVODE reuses a Jacobian over ~60 steps, so
+// its exactness buys nothing measurable. Method::Adams and Method::Bdf (the exact Jacobian, one
+// Component::directionalDerivative per column, where the component provides them) stay
+// selectable through setMethod.
 //
 // Absolute tolerances are the relative tolerance times each state's nominal
 // value, as fmpy does for Model Exchange, so CS and ME runs at the same
@@ -74,7 +81,7 @@ class CoSimulation {
   // The component's current time (its independent variable), s.
   double time() const;
 
-  std::string solverName() const;  // e.g. "SUNDIALS CVODE 6.4.1, Adams-Moulton, functional iteration"
+  std::string solverName() const;  // e.g. "SUNDIALS CVODE 6.4.1, BDF, Newton iteration, difference-quotient Jacobian"
   // Right-hand sides, Jacobians and internal steps since start().
   struct Counters {
     long rhs = 0, jacobians = 0, steps = 0;

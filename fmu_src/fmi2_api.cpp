@@ -240,6 +240,12 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
 fmi2Status fmi2Terminate(fmi2Component c) {
   return guarded(c, "fmi2Terminate", [&](Instance& inst) {
     requireMode(inst, "fmi2Terminate", {Mode::Event, Mode::ContinuousTime, Mode::StepComplete, Mode::StepFailed});
+    if (inst.cosimulation) {
+      const CoSimulation::Counters n = inst.cosimulation->counters();
+      inst.log(fmi2OK, "logAll", "Co-Simulation counters: " + std::to_string(n.steps) + " internal steps, " +
+                                     std::to_string(n.rhs) + " right-hand sides, " + std::to_string(n.jacobians) +
+                                     " Jacobians (" + inst.cosimulation->solverName() + ")");
+    }
     inst.mode = Mode::Terminated;
     return fmi2OK;
   });

@@ -22,16 +22,16 @@ def test_fmu_validates_and_simulates_one_orbit_and_a_fixed_step_minute(config):
     # fmpy caps Model Exchange runs at ~1000 output points unless told the interval:
     # give it the FMU's recommended one (a period of the fastest mode).
     interval = float(md.defaultExperiment.stepSize)
-    result = simulate_fmu(str(fmu), relative_tolerance=1e-8, output_interval=interval,
+    result = simulate_fmu(str(fmu), fmi_type="ModelExchange", relative_tolerance=1e-8, output_interval=interval,
                           output=["pitch", "roll", "yaw", "orbit_count"])
     assert result["time"][-1] == pytest.approx(period)
     assert result["orbit_count"][-1] == pytest.approx(1.0, abs=1e-9)
     assert np.all(np.isfinite(result["pitch"]))
     # fmpy's fixed-step Euler steps at the output interval
-    euler = simulate_fmu(str(fmu), solver="Euler", stop_time=60.0, step_size=1e-3, output_interval=1e-3,
+    euler = simulate_fmu(str(fmu), fmi_type="ModelExchange", solver="Euler", stop_time=60.0, step_size=1e-3, output_interval=1e-3,
                          output=["pitch", "roll", "yaw"])[::1000]
     assert euler["time"][-1] == pytest.approx(60.0)
-    cvode = simulate_fmu(str(fmu), stop_time=60.0, relative_tolerance=1e-10, output_interval=1.0,
+    cvode = simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=60.0, relative_tolerance=1e-10, output_interval=1.0,
                          output=["pitch", "roll", "yaw"])
     for angle in ("pitch", "roll", "yaw"):  # first-order Euler at 1 ms stays close to CVode over a minute
         assert np.max(np.abs(euler[angle] - cvode[angle])) < 1e-6 + 1e-3 * np.max(np.abs(cvode[angle]))
@@ -50,7 +50,7 @@ def variant(config, tmp_path, **orbit):
 def test_jacobi_integral_is_conserved_in_a_circular_orbit(name, tmp_path):
     fmu = fmu_for(variant(CONFIGS / f"{name}.yaml", tmp_path, eccentricity=0.0), tmp_path)
     interval = float(read_model_description(str(fmu)).defaultExperiment.stepSize) / 2  # room for tight steps
-    result = simulate_fmu(str(fmu), relative_tolerance=1e-12, output_interval=interval,
+    result = simulate_fmu(str(fmu), fmi_type="ModelExchange", relative_tolerance=1e-12, output_interval=interval,
                           output=["energy.jacobi", "pitch"])
     j = result["energy.jacobi"]
     assert np.max(np.abs(j - j[0])) / abs(j[0]) < 1e-8
@@ -65,7 +65,7 @@ def test_frozen_orbit_conserves_energy(disturbance, tmp_path):
     path = tmp_path / "rigid_frozen.yaml"
     path.write_text(yaml.safe_dump(data))
     fmu = fmu_for(path, tmp_path)
-    result = simulate_fmu(str(fmu), relative_tolerance=1e-12, output=["energy.kinetic", "energy.potential", "pitch"])
+    result = simulate_fmu(str(fmu), fmi_type="ModelExchange", relative_tolerance=1e-12, output=["energy.kinetic", "energy.potential", "pitch"])
     e = result["energy.kinetic"] + result["energy.potential"]
     swing = np.max(np.abs(result["energy.potential"] - result["energy.potential"][0]))
     assert swing > 0  # the disturbance really exchanges energy

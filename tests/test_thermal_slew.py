@@ -78,7 +78,7 @@ def test_jacobi_integral_changes_by_the_work_of_the_slew(tmp_path):
                                          "start": 100.0}
 
     fmu = fmu_for(write_variant(tmp_path, "slewing", "chan_mss", slewing), tmp_path)
-    result = simulate_fmu(str(fmu), stop_time=1200.0, relative_tolerance=1e-12, output_interval=0.5,
+    result = simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=1200.0, relative_tolerance=1e-12, output_interval=0.5,
                           output=["energy.jacobi", "lower_link.slew_power", "lower_link.slew_angle"])
     work = cumulative_simpson(result["lower_link.slew_power"], x=result["time"], initial=0.0)
     change = result["energy.jacobi"] - result["energy.jacobi"][0]
@@ -107,7 +107,7 @@ def test_sun_direction_and_incidence_cosines(tmp_path):
             b.pop("initial", None)
 
     fmu = fmu_for(write_variant(tmp_path, "sun", "chan_mss", pointing_at_sun), tmp_path)
-    result = simulate_fmu(str(fmu), relative_tolerance=1e-10, output_interval=60.0,
+    result = simulate_fmu(str(fmu), fmi_type="ModelExchange", relative_tolerance=1e-10, output_interval=60.0,
                           output=["true_anomaly", "pitch", "station.sun.x", "station.sun.y", "station.sun.z"])
     rho, inc, omega = (np.radians(elements[k]) for k in ("ascending_node", "inclination", "perigee_argument"))
     for row in result[:: len(result) // 20]:

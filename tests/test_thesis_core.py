@@ -57,7 +57,7 @@ def test_chan_mss_libration_converges_with_the_number_of_modes(tmp_path):
                 body["modes"] = modes
         path = tmp_path / f"chan_mss_{modes}.yaml"
         path.write_text(yaml.safe_dump(data))
-        result = simulate_fmu(str(fmu_for(path, tmp_path)), relative_tolerance=1e-9,
+        result = simulate_fmu(str(fmu_for(path, tmp_path)), fmi_type="ModelExchange", relative_tolerance=1e-9,
                               output=["pitch", "roll", "yaw"])
         histories[modes] = np.column_stack([result[a] for a in ("pitch", "roll", "yaw")])
     gap = {m: np.max(np.abs(histories[m] - histories[4])) for m in (1, 2, 3)}

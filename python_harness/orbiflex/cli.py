@@ -9,7 +9,7 @@
                      [--output FILE.csv] [--plot FILE.png]
     orbiflex simulate CONFIG [--orbits N] [--set NAME=VALUE ...] [--output FILE.csv]
                              [--plot FILE.png] [--rtol R] [--output-interval S]
-                             [--solver CVode|Euler] [--step-size S] [--no-progress]
+                             [--interface cs|me] [--solver CVode|Euler] [--step-size S] [--no-progress]
     orbiflex info CONFIG
     orbiflex equilibrium CONFIG
     orbiflex study NAME [--out DIR] [--orbits N]
@@ -30,7 +30,7 @@ import time
 
 import numpy as np
 
-from .errors import OrbiflexError
+from .errors import OrbiflexError, SimulationError
 
 __all__ = ["main"]
 
@@ -115,7 +115,10 @@ def _parser():
     simulate.add_argument("--rtol", type=float, default=1e-8, help="relative tolerance (default 1e-8)")
     simulate.add_argument("--output-interval", type=float, metavar="S",
                           help="output interval [s] (default: the FMU's recommended one)")
-    simulate.add_argument("--solver", choices=("CVode", "Euler"), default="CVode", help="integrator")
+    simulate.add_argument("--interface", choices=("cs", "me"), default="cs",
+                          help="cs: Co-Simulation, the FMU's own CVODE between output points (default, the "
+                          "faster); me: Model Exchange integrated by fmpy (--solver)")
+    simulate.add_argument("--solver", choices=("CVode", "Euler"), default="CVode", help="integrator of --interface me")
     simulate.add_argument("--step-size", type=float, metavar="S", help="fixed step of the Euler solver [s]")
     simulate.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     simulate.set_defaults(command=_simulate)
@@ -188,15 +191,22 @@ def _control(arguments):
 def _simulate(arguments):
     """``orbiflex simulate``: simulate, write the requested files, print a summary."""
     from .simulate import load_model_description, parse_assignments, resolve_fmu, result_to_csv, simulate, \
-        variable_units
+        simulate_cs, variable_units
 
     fmu = resolve_fmu(arguments.config)
     start_values = parse_assignments(arguments.assignments,
                                      units=variable_units(load_model_description(fmu)))
     wall_start = time.perf_counter()
-    result = simulate(fmu, orbits=arguments.orbits, start_values=start_values, rtol=arguments.rtol,
-                      output_interval=arguments.output_interval, solver=arguments.solver,
-                      step_size=arguments.step_size, progress=arguments.progress)
+    if arguments.interface == "cs":
+        if arguments.solver != "CVode" or arguments.step_size is not None:
+            raise SimulationError("--solver and --step-size choose fmpy's integrator for --interface me; "
+                                  "Co-Simulation integrates with the FMU's own CVODE")
+        result = simulate_cs(fmu, orbits=arguments.orbits, start_values=start_values, rtol=arguments.rtol,
+                             communication_step=arguments.output_interval, progress=arguments.progress)
+    else:
+        result = simulate(fmu, orbits=arguments.orbits, start_values=start_values, rtol=arguments.rtol,
+                          output_interval=arguments.output_interval, solver=arguments.solver,
+                          step_size=arguments.step_size, progress=arguments.progress)
     wall_time = time.perf_counter() - wall_start
     written = []
     if arguments.output:
