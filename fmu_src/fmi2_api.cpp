@@ -274,8 +274,14 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
   return guarded(c, "fmi2SetReal", [&](Instance& inst) {
     requireMode(inst, "fmi2SetReal",
                 {Mode::Instantiated, Mode::Initialization, Mode::Event, Mode::ContinuousTime, Mode::StepComplete});
-    for (size_t i = 0; i < nvr; ++i) setValue(inst, variableAt(inst, vr[i]), value[i]);
-    if (inst.mode == Mode::StepComplete) configureSolver(inst);  // parameters may have changed: restart the solver
+    bool parameterSet = false;
+    for (size_t i = 0; i < nvr; ++i) {
+      const Variable& v = variableAt(inst, vr[i]);
+      setValue(inst, v, value[i]);
+      parameterSet = parameterSet || v.binding == Binding::Parameter || v.binding == Binding::Solver;
+    }
+    // A parameter changes the model or the solver: restart it (an input change the driver sees itself).
+    if (inst.mode == Mode::StepComplete && parameterSet) configureSolver(inst);
     return fmi2OK;
   });
 }

@@ -19,6 +19,7 @@ from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2Ca
 from fmpy.validation import validate_fmu
 
 from orbiflex import build
+from orbiflex.cli import main
 from orbiflex.closed_loop import simulate_closed_loop
 from orbiflex.controller_fmus import build_controller_fmu, flt_gains
 from orbiflex.errors import SimulationError
@@ -92,6 +93,22 @@ def test_simulate_cs_is_simulate_through_cosimulation(fmus, references):
     assert deviation(run[list(references["fel"].dtype.names)], references["fel"]) < LIMIT
     with pytest.raises(SimulationError, match="output_interval must be a finite number > 0"):
         simulate_cs(fmus["fel"], communication_step=-1.0)
+
+
+def test_cli_simulates_through_either_interface(fmus, tmp_path, capsys):
+    """orbiflex simulate --interface cs (the default) and me give the same final attitude."""
+    finals = {}
+    for interface in ("cs", "me"):
+        csv = tmp_path / f"{interface}.csv"
+        assert main(["simulate", str(fmus["pmc"]), "--orbits", "0.02", "--interface", interface, "--rtol", "1e-10",
+                     "--output", str(csv), "--no-progress"]) == 0
+        table = np.genfromtxt(csv, delimiter=",", names=True, deletechars="")
+        assert table["time"][-1] == pytest.approx(0.02 * 5400.0)
+        finals[interface] = np.array([table[n][-1] for n in ("pitch", "roll", "yaw")])
+    assert np.abs(finals["cs"] - finals["me"]).max() < LIMIT
+    capsys.readouterr()
+    assert main(["simulate", str(fmus["pmc"]), "--solver", "Euler", "--step-size", "0.1", "--no-progress"]) == 1
+    assert "--solver and --step-size choose fmpy's integrator for --interface me" in capsys.readouterr().err
 
 
 # --------------------------------------------------------------------------
@@ -292,6 +309,30 @@ def test_a_cosimulation_loop_of_plant_and_controller_fmus_equals_the_me_loop(tmp
     expected = np.array([me["states"][n][-1] for n in p.states])
     assert me["time"][-1] == t_end
     assert np.abs(states - expected).max() < LIMIT
+
+
+def test_libcosim_runs_the_fel_fmu_as_fmpy_and_me_do(fmus, references):
+    """The Open Simulation Platform's libcosim (libcosimpy): 60-s steps, solver.tolerance set as
+    an initial value (libcosim defines no experiment tolerance)."""
+    libcosim = pytest.importorskip("libcosimpy.CosimExecution", reason="libcosimpy is not installed")
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    log_output_level(CosimLogLevel.WARNING)
+    vrs = {v.name: v.valueReference for v in read_model_description(str(fmus["fel"])).modelVariables}
+    reference = references["fel"]
+    states = [n for n in reference.dtype.names if n != "time"]
+    execution = libcosim.CosimExecution.from_step_size(step_size=int(60e9))   # ns
+    index = execution.add_local_slave(local_slave=CosimLocalSlave(fmu_path=str(fmus["fel"]), instance_name="fel"))
+    execution.real_initial_value(slave_index=index, variable_reference=vrs["solver.tolerance"], value=RTOL)
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer=observer)
+    assert execution.simulate_until(target_time=int(600e9))
+    values = observer.last_real_values(slave_index=index, variable_references=[vrs[n] for n in states])
+    expected = [reference[n][-1] for n in states]
+    assert reference["time"][-1] == 600.0
+    assert np.abs(np.array(values) - expected).max() < LIMIT
 
 
 def test_the_fmu_carries_no_sundials_or_new_runtime_dependency():
