@@ -78,7 +78,7 @@ def test_jacobi_integral_changes_by_the_work_of_the_slew(tmp_path):
                                          "start": 100.0}
 
     fmu = fmu_for(write_variant(tmp_path, "slewing", "chan_mss", slewing), tmp_path)
-    result = simulate_fmu(str(fmu), stop_time=1200.0, relative_tolerance=1e-12, output_interval=0.5,
+    result = simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=1200.0, relative_tolerance=1e-12, output_interval=0.5,
                           output=["energy.jacobi", "lower_link.slew_power", "lower_link.slew_angle"])
     work = cumulative_simpson(result["lower_link.slew_power"], x=result["time"], initial=0.0)
     change = result["energy.jacobi"] - result["energy.jacobi"][0]
