@@ -18,7 +18,7 @@ from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2Ca
                        fmi2LastSuccessfulTime, fmi2OK, fmi2Terminated, free)
 from fmpy.validation import validate_fmu
 
-from orbiflex import build
+from orbiflex.fmu.build import core_binary
 from orbiflex.cli import main
 from orbiflex.control import ControllerFmu, simulate_closed_loop
 from orbiflex.fmu import build_controller_fmu, flt_gains
@@ -336,7 +336,7 @@ def test_libcosim_runs_the_fel_fmu_as_fmpy_and_me_do(fmus, references):
 
 
 def test_the_fmu_carries_no_sundials_or_new_runtime_dependency():
-    library = build.core_binary("orbiflex.so")
+    library = core_binary("orbiflex.so")
     needed = subprocess.run(["ldd", str(library)], capture_output=True, text=True, check=True).stdout
     assert "sundials" not in needed
     exported = subprocess.run(["nm", "-D", "--defined-only", str(library)], capture_output=True, text=True,
