@@ -31,6 +31,7 @@ from ..fmu.plant import PlantFunction
 from .linearization import linearize
 from .loop_blocks import ControllerFmu, load_loop
 from .metrics import POINTING_OUTPUT, point_metrics
+from .ssp import export_ssp as write_ssp
 from ..simulation.plots import ATTITUDE_NAMES, TIP_SUFFIXES
 
 __all__ = ["CONTROL_CHOICES", "ControlRun", "run_control", "plot_control", "write_control_csv"]
@@ -52,7 +53,7 @@ class ControlRun:
 
 def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, bandwidth=None, torque_max=None,
                 lqr_weights=(0.01, 0.01, 0.1), parameters=None, sample_time=None, rtol=1e-8, fmu_dir=None,
-                loop=None):
+                loop=None, export_ssp=None):
     """Simulate ``config`` under the controller ``kind`` (or the loop file ``loop``) for ``orbits`` orbits.
 
     Parameters
@@ -84,6 +85,9 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
     loop : path-like, optional
         A loop file of controller FMUs and their connections (:func:`orbiflex.control.loop_blocks.load_loop`)
         instead of ``kind``.
+    export_ssp : path-like, optional
+        Also write the loop of controller FMUs as an SSP 1.0 archive (:func:`orbiflex.control.ssp.export_ssp`),
+        with the plant parameters and the run's length as its default experiment.
 
     Returns
     -------
@@ -95,6 +99,9 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
         raise SimulationError(f"--controller must be one of {', '.join(CONTROL_CHOICES)} (got {kind!r})")
     if not (math.isfinite(orbits) and orbits > 0):
         raise SimulationError(f"orbits must be finite and > 0 (got {orbits!r})")
+    if export_ssp is not None and kind == "lqr":
+        raise SimulationError("--export-ssp needs controller FMUs: lqr is a python-control system (use flt, qclc, "
+                              "qolc, pd or a loop file)")
     from ..fmu.build import REPO, build_fmu
 
     config = Path(config)
@@ -128,6 +135,8 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
         torques = _BODY_TORQUES if kind == "pd" else ATTITUDE_INPUTS
     t_end = orbits * period
     record = tips + [POINTING_OUTPUT] * pointing
+    if export_ssp is not None:   # before the run: a refused loop costs no simulation
+        write_ssp(plant, controller, export_ssp, parameters=parameters, stop_time=t_end, record=record)
     result = simulate_closed_loop(plant, controller, t_end=t_end, parameters=parameters, record=record,
                                   sample_time=sample_time, rtol=rtol)
     if torques is None:   # a loop file: the plant inputs its controllers drive
