@@ -72,7 +72,6 @@ const std::string& Controller::parameterName(int index) const {
 void Controller::setParameter(const std::string& name, double value) {
   for (const Variable& v : vars_)
     if (v.binding == Binding::Parameter && v.name == name) {
-      if (!std::isfinite(value)) throw std::invalid_argument(name + " must be finite (got " + std::to_string(value) + ")");
       set(v, value);
       initialParameters_[v.index] = value;
       return;
@@ -128,7 +127,13 @@ double Controller::get(const Variable& v) {
   return 0;
 }
 
+void Controller::check(const Variable& v, double value) const {
+  Component::check(v, value);
+  if (v.binding == Binding::Parameter) checkParameter(v.index, value);
+}
+
 void Controller::set(const Variable& v, double value) {
+  check(v, value);
   switch (v.binding) {
     case Binding::State:
       if (initialized_) throw std::invalid_argument(v.name + " is a state: set it before initialization ends");
@@ -136,7 +141,6 @@ void Controller::set(const Variable& v, double value) {
       break;
     case Binding::Input: u_[v.index] = value; break;
     case Binding::Parameter:
-      checkParameter(v.index, value);
       p_[v.index] = value;
       parametersChanged();
       break;
@@ -172,17 +176,26 @@ std::vector<double> Controller::save() const {
 }
 
 void Controller::restore(const std::vector<double>& s) {
-  if (s.size() != 3 + x_.size() + u_.size() + p_.size())
-    throw std::invalid_argument("the FMU state belongs to another model");
+  const std::size_t nx = x_.size(), nu = u_.size(), np = p_.size();
+  if (s.size() != 3 + nx + nu + np)
+    throw std::invalid_argument("the FMU state has " + std::to_string(s.size()) + " numbers, this controller " +
+                                std::to_string(3 + nx + nu + np));
+  if (s[0] != 0 && s[0] != 1) throw std::invalid_argument("the FMU state's initialization flag is not 0 or 1");
+  if (!std::isfinite(s[1]) || !std::isfinite(s[2])) throw std::invalid_argument("the FMU state's time is not finite");
+  const double* x = s.data() + 3;
+  const double* u = x + nx;
+  const double* p = u + nu;
+  for (const Variable& v : vars_) {  // every value as set() checks it, before anything changes
+    if (v.binding == Binding::State) check(v, x[v.index]);
+    if (v.binding == Binding::Input) check(v, u[v.index]);
+    if (v.binding == Binding::Parameter) check(v, p[v.index]);
+  }
   initialized_ = s[0] != 0;
   time_ = s[1];
   startTime_ = s[2];
-  auto it = s.begin() + 3;
-  std::copy(it, it + x_.size(), x_.begin());
-  it += x_.size();
-  std::copy(it, it + u_.size(), u_.begin());
-  it += u_.size();
-  std::copy(it, it + p_.size(), p_.begin());
+  std::copy(x, x + nx, x_.begin());
+  std::copy(u, u + nu, u_.begin());
+  std::copy(p, p + np, p_.begin());
   computed_ = false;
   parametersChanged();
 }

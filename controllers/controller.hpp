@@ -26,6 +26,7 @@ class Controller : public Component {
 
   double get(const Variable& v) override;
   void set(const Variable& v, double value) override;
+  void check(const Variable& v, double value) const override;
   void getStates(double x[]) const override;
   void setStates(const double x[]) override;
   void getDerivatives(double dx[]) override;

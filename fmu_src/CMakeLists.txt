@@ -8,6 +8,13 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+# AddressSanitizer + UndefinedBehaviorSanitizer on everything (./build.sh sanitize).
+option(ORBIFLEX_SANITIZE "build with -fsanitize=address,undefined" OFF)
+if(ORBIFLEX_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 
@@ -26,7 +33,7 @@ target_compile_options(orbiflex_model PRIVATE -Wall -Wextra)
 # The FMU components: the spacecraft (plant) and the controllers (../controllers).
 set(CONTROLLERS ${CMAKE_CURRENT_SOURCE_DIR}/../controllers)
 add_library(orbiflex_components STATIC
-  component.cpp plant.cpp
+  component.cpp plant.cpp fmu_state.cpp
   ${CONTROLLERS}/controller.cpp ${CONTROLLERS}/feedback_linearization.cpp ${CONTROLLERS}/pd_attitude.cpp
   ${CONTROLLERS}/controller_factory.cpp)
 target_include_directories(orbiflex_components PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CONTROLLERS})

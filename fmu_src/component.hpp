@@ -43,9 +43,12 @@ class Component {
   virtual void reset() = 0;
 
   // Any variable's value (evaluating the equations when needed); setting a
-  // state, input or parameter. Values are finite (the FMI layer checks).
+  // state, input or parameter, after check().
   virtual double get(const Variable& v) = 0;
   virtual void set(const Variable& v, double value) = 0;
+  // Throws std::invalid_argument naming v unless `value` may be given to v: finite, and for a
+  // parameter what the model allows. set() and restore() both use it (DESIGN §2).
+  virtual void check(const Variable& v, double value) const;
   virtual void getStates(double x[]) const = 0;
   virtual void setStates(const double x[]) = 0;
   virtual void getDerivatives(double dx[]) = 0;
@@ -59,9 +62,14 @@ class Component {
                                      const std::vector<const Variable*>& knowns, const double seed[],
                                      double result[]) = 0;
 
-  // Everything a snapshot (FMU state) must restore, as numbers.
+  // Everything a snapshot (FMU state) must restore, as numbers. restore() checks every value as
+  // set() would (check()) and refuses the whole state, changing nothing, if one fails.
   virtual std::vector<double> save() const = 0;
   virtual void restore(const std::vector<double>& state) = 0;
+
+  // A warning from the last evaluation (e.g. an attitude near a coordinate singularity), once;
+  // the FMI layer logs it and answers a warning status.
+  virtual std::string takeWarning() { return {}; }
 };
 
 // The component an FMU's resources describe: resources/controller.json makes

@@ -1,8 +1,11 @@
 // FMI 2.0 Model Exchange entry points: the state machine, value references,
 // logging and error handling, for any Component (component.hpp): the
 // spacecraft and the controllers alike. Only this file sees an fmi2* type;
-// the physics lives in model/ and controllers/. Every entry point catches
-// every exception and reports it as fmi2Error through the logger (DESIGN §2).
+// the physics lives in model/ and controllers/, the FMU state's format in
+// fmu_state.hpp. Every entry point checks its pointers and sizes, catches
+// every exception and reports it as fmi2Error through the logger, naming
+// the function and the argument (DESIGN §2).
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -12,12 +15,17 @@
 
 #include "component.hpp"
 #include "fmi2Functions.h"
+#include "fmu_state.hpp"
 
 namespace {
 
 using namespace orbiflex;
 
 enum class Mode { Instantiated, Initialization, Event, ContinuousTime, Terminated, Error };
+constexpr auto kModeCount = static_cast<std::uint32_t>(Mode::Error) + 1;
+
+// modelDescription.xml's LogCategories (model_description/generate.py).
+const char* const kCategories[] = {"logStatusError", "logStatusWarning", "logAll"};
 
 const char* modeName(Mode m) {
   switch (m) {
@@ -34,22 +42,22 @@ struct Instance {
   std::string name;
   fmi2CallbackFunctions callbacks{};
   bool loggingOn = false;
+  std::vector<std::string> categories;  // fmi2SetDebugLogging's; empty: all
   Mode mode = Mode::Instantiated;
   std::unique_ptr<Component> component;
+  std::string token;  // modelToken(): the GUID
 
   // The message is the format string itself ('%' doubled, no arguments), so that a logger that
   // does not expand printf formats (a plain ctypes callback) still receives the whole text.
   void log(fmi2Status status, const char* category, const std::string& message) const {
     if (!callbacks.logger || !(loggingOn || status >= fmi2Warning)) return;
+    if (status < fmi2Warning && !categories.empty() &&
+        std::find(categories.begin(), categories.end(), category) == categories.end())
+      return;
     std::string format;
     for (char ch : message) format += ch == '%' ? std::string("%%") : std::string(1, ch);
     callbacks.logger(callbacks.componentEnvironment, name.c_str(), status, category, format.c_str());
   }
-};
-
-struct Snapshot {
-  Mode mode;
-  std::vector<double> state;  // Component::save()
 };
 
 struct FmiError : std::runtime_error {
@@ -93,12 +101,31 @@ const Variable& variableAt(const Instance& c, fmi2ValueReference vr) {
 // fmi2SetReal of one variable: states before initialization ends, tunable
 // parameters outside continuous-time mode, inputs always.
 void setValue(Instance& c, const Variable& v, double value) {
-  if (!std::isfinite(value)) throw FmiError("fmi2SetReal: " + v.name + " must be finite (got " + std::to_string(value) + ")");
   const std::string function = "fmi2SetReal(" + v.name + ")";
   if (v.binding == Binding::State) requireMode(c, function, {Mode::Instantiated, Mode::Initialization});
   else if (v.binding == Binding::Parameter) requireMode(c, function, {Mode::Instantiated, Mode::Initialization, Mode::Event});
   else if (v.binding != Binding::Input) throw FmiError("fmi2SetReal: " + v.name + " (" + v.causality + ") cannot be set");
   c.component->set(v, value);
+}
+
+// A pointer argument that must not be NULL, or an array that must not be NULL when it has n > 0 entries.
+void requirePointer(const void* p, const char* argument) {
+  if (!p) throw FmiError(std::string("argument ") + argument + " is NULL");
+}
+void requireArray(const void* p, const char* argument, size_t n, const char* count) {
+  if (!p && n > 0) throw FmiError(std::string("argument ") + argument + " is NULL with " + count + " = " + std::to_string(n));
+}
+
+// An FMU state handed in by the importer: one of this FMU's (fmu_state.hpp), else FmiError saying why.
+FmuState& stateOf(const Instance& c, fmi2FMUstate state, const char* argument) {
+  requirePointer(state, argument);
+  auto& s = *static_cast<FmuState*>(state);
+  try {
+    checkState(s, c.token, *c.component, kModeCount);
+  } catch (const std::invalid_argument& e) {
+    throw FmiError(std::string(argument) + " is refused: " + e.what());
+  }
+  return s;
 }
 
 void requireCount(const Instance& c, const char* what, size_t n) {
@@ -113,7 +140,12 @@ fmi2Status guarded(fmi2Component comp, const char* function, F&& body) {
   if (!comp) return fmi2Error;
   auto* c = static_cast<Instance*>(comp);
   try {
-    return body(*c);
+    fmi2Status status = body(*c);
+    if (const std::string warning = c->component ? c->component->takeWarning() : ""; !warning.empty()) {
+      c->log(fmi2Warning, "logStatusWarning", std::string(function) + ": " + warning);
+      status = std::max(status, fmi2Warning);
+    }
+    return status;
   } catch (const std::exception& e) {
     c->log(fmi2Error, "logStatusError", std::string(function) + ": " + e.what());
   } catch (...) {
@@ -137,22 +169,40 @@ extern "C" {
 const char* fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
 const char* fmi2GetVersion(void) { return fmi2Version; }
 
-fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t, const fmi2String[]) {
+fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories, const fmi2String categories[]) {
   return guarded(c, "fmi2SetDebugLogging", [&](Instance& inst) {
+    requireArray(categories, "categories", nCategories, "nCategories");
+    std::vector<std::string> chosen;
+    for (size_t i = 0; i < nCategories; ++i) {
+      requirePointer(categories[i], "categories[i]");
+      if (std::find_if(std::begin(kCategories), std::end(kCategories),
+                       [&](const char* k) { return std::strcmp(k, categories[i]) == 0; }) == std::end(kCategories))
+        throw FmiError(std::string("log category ") + categories[i] + " does not exist");
+      chosen.emplace_back(categories[i]);
+    }
     inst.loggingOn = loggingOn;
+    inst.categories = chosen;
     return fmi2OK;
   });
 }
 
-fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String, fmi2String fmuResourceLocation,
-                              const fmi2CallbackFunctions* functions, fmi2Boolean, fmi2Boolean loggingOn) {
+fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                              fmi2String fmuResourceLocation, const fmi2CallbackFunctions* functions, fmi2Boolean,
+                              fmi2Boolean loggingOn) {
   auto inst = std::make_unique<Instance>();
   inst->name = instanceName ? instanceName : "orbiflex";
   if (functions) inst->callbacks = *functions;
   inst->loggingOn = loggingOn;
   try {
     if (fmuType != fmi2ModelExchange) throw FmiError("this FMU supports Model Exchange only");
-    inst->component = makeComponent(resourcePath(fmuResourceLocation));
+    requirePointer(fmuResourceLocation, "fmuResourceLocation");
+    requirePointer(fmuGUID, "fmuGUID");
+    const std::string resources = resourcePath(fmuResourceLocation);
+    inst->component = makeComponent(resources);
+    inst->token = modelToken(resources, *inst->component);
+    if (inst->token != fmuGUID)
+      throw FmiError(std::string("fmuGUID ") + fmuGUID + " is not this FMU's (" + inst->token +
+                     " in its modelDescription.xml)");
     inst->log(fmi2OK, "logAll", "instantiated " + inst->component->info().name + " with " +
                                     std::to_string(inst->component->stateCount()) + " continuous states");
     return inst.release();
@@ -212,6 +262,8 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
   return guarded(c, "fmi2GetReal", [&](Instance& inst) {
     requireMode(inst, "fmi2GetReal",
                 {Mode::Instantiated, Mode::Initialization, Mode::Event, Mode::ContinuousTime, Mode::Terminated});
+    requireArray(vr, "vr", nvr, "nvr");
+    requireArray(value, "value", nvr, "nvr");
     for (size_t i = 0; i < nvr; ++i) value[i] = inst.component->get(variableAt(inst, vr[i]));
     return fmi2OK;
   });
@@ -220,6 +272,8 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
   return guarded(c, "fmi2SetReal", [&](Instance& inst) {
     requireMode(inst, "fmi2SetReal", {Mode::Instantiated, Mode::Initialization, Mode::Event, Mode::ContinuousTime});
+    requireArray(vr, "vr", nvr, "nvr");
+    requireArray(value, "value", nvr, "nvr");
     for (size_t i = 0; i < nvr; ++i) setValue(inst, variableAt(inst, vr[i]), value[i]);
     return fmi2OK;
   });
@@ -246,76 +300,75 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference[], size_t nvr
 
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate* state) {
   return guarded(c, "fmi2GetFMUstate", [&](Instance& inst) {
-    if (!state) throw FmiError("the FMU state pointer is null");
-    auto* s = *state ? static_cast<Snapshot*>(*state) : new Snapshot;
-    *s = Snapshot{inst.mode, inst.component->save()};
-    *state = s;
+    requirePointer(state, "FMUstate");
+    FmuState snapshot = captureState(*inst.component, inst.token, static_cast<std::uint32_t>(inst.mode));
+    if (*state) stateOf(inst, *state, "*FMUstate") = std::move(snapshot);  // reuse the importer's earlier state
+    else *state = new FmuState(std::move(snapshot));
     return fmi2OK;
   });
 }
 
+// Refused whole (the instance unchanged) unless the state is this FMU's and every value in it
+// passes the checks fmi2SetReal makes (Component::restore).
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state) {
   return guarded(c, "fmi2SetFMUstate", [&](Instance& inst) {
-    if (!state) throw FmiError("the FMU state is null");
-    const auto* s = static_cast<Snapshot*>(state);
-    inst.component->restore(s->state);
-    inst.mode = s->mode;
+    const FmuState& s = stateOf(inst, state, "FMUstate");
+    try {
+      inst.component->restore(s.values);
+    } catch (const std::invalid_argument& e) {
+      throw FmiError(std::string("FMUstate is refused: ") + e.what());
+    }
+    inst.mode = static_cast<Mode>(s.mode);
     return fmi2OK;
   });
 }
 
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate* state) {
-  return guarded(c, "fmi2FreeFMUstate", [&](Instance&) {
-    if (state) {
-      delete static_cast<Snapshot*>(*state);
+  return guarded(c, "fmi2FreeFMUstate", [&](Instance& inst) {
+    if (state && *state) {
+      delete &stateOf(inst, *state, "*FMUstate");
       *state = nullptr;
     }
     return fmi2OK;
   });
 }
 
-// Serialized layout: doubles [mode, n, the component's n numbers].
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_t* size) {
-  return guarded(c, "fmi2SerializedFMUstateSize", [&](Instance&) {
-    if (!state) throw FmiError("the FMU state is null");
-    *size = sizeof(double) * (2 + static_cast<Snapshot*>(state)->state.size());
+  return guarded(c, "fmi2SerializedFMUstateSize", [&](Instance& inst) {
+    const FmuState& s = stateOf(inst, state, "FMUstate");
+    requirePointer(size, "size");
+    *size = serializeState(s).size();
     return fmi2OK;
   });
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state, fmi2Byte bytes[], size_t size) {
-  return guarded(c, "fmi2SerializeFMUstate", [&](Instance&) {
-    if (!state) throw FmiError("the FMU state is null");
-    const auto* s = static_cast<Snapshot*>(state);
-    std::vector<double> v{static_cast<double>(s->mode), static_cast<double>(s->state.size())};
-    v.insert(v.end(), s->state.begin(), s->state.end());
-    const size_t needed = sizeof(double) * v.size();
-    if (size < needed) throw FmiError("buffer of " + std::to_string(size) + " bytes is too small (need " + std::to_string(needed) + ")");
-    std::memcpy(bytes, v.data(), needed);
+  return guarded(c, "fmi2SerializeFMUstate", [&](Instance& inst) {
+    const std::vector<unsigned char> data = serializeState(stateOf(inst, state, "FMUstate"));
+    requirePointer(bytes, "serializedState");
+    if (size < data.size())
+      throw FmiError("argument size = " + std::to_string(size) + " is too small (the state needs " +
+                     std::to_string(data.size()) + " bytes)");
+    std::memcpy(bytes, data.data(), data.size());
     return fmi2OK;
   });
 }
 
+// The bytes are checked (format, checksum, this FMU's token and structure) here; the values when
+// the state is restored.
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size_t size, fmi2FMUstate* state) {
   return guarded(c, "fmi2DeSerializeFMUstate", [&](Instance& inst) {
-    if (!state) throw FmiError("the FMU state pointer is null");
-    const size_t count = size / sizeof(double);
-    if (count < 2) throw FmiError("serialized FMU state is truncated");
-    std::vector<double> v(count);
-    std::memcpy(v.data(), bytes, count * sizeof(double));
-    const bool modeValid = v[0] == std::floor(v[0]) && v[0] >= 0 && v[0] <= static_cast<double>(Mode::Terminated);
-    if (!modeValid || !(v[1] >= 0 && v[1] == std::floor(v[1]) && v[1] <= static_cast<double>(count - 2)))
-      throw FmiError("serialized FMU state is malformed or truncated");
-    const auto n = static_cast<size_t>(v[1]);
-    for (size_t i = 2; i < 2 + n; ++i)
-      if (std::isnan(v[i])) throw FmiError("serialized FMU state holds a NaN");  // +inf: no next event
-    auto s = std::make_unique<Snapshot>();
-    s->mode = static_cast<Mode>(static_cast<int>(v[0]));
-    s->state.assign(v.begin() + 2, v.begin() + 2 + n);
-    const std::vector<double> current = inst.component->save();
-    if (s->state.size() != current.size()) throw FmiError("serialized FMU state belongs to another model");
-    if (*state) delete static_cast<Snapshot*>(*state);
-    *state = s.release();
+    requirePointer(bytes, "serializedState");
+    requirePointer(state, "FMUstate");
+    FmuState s;
+    try {
+      s = deserializeState(reinterpret_cast<const unsigned char*>(bytes), size);
+      checkState(s, inst.token, *inst.component, kModeCount);
+    } catch (const std::invalid_argument& e) {
+      throw FmiError(std::string("serializedState is refused: ") + e.what());
+    }
+    if (*state) stateOf(inst, *state, "*FMUstate") = std::move(s);
+    else *state = new FmuState(std::move(s));
     return fmi2OK;
   });
 }
@@ -326,6 +379,10 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
   return guarded(c, "fmi2GetDirectionalDerivative", [&](Instance& inst) {
     requireMode(inst, "fmi2GetDirectionalDerivative",
                 {Mode::Initialization, Mode::Event, Mode::ContinuousTime, Mode::Terminated});
+    requireArray(vUnknown, "vUnknown_ref", nUnknown, "nUnknown");
+    requireArray(vKnown, "vKnown_ref", nKnown, "nKnown");
+    requireArray(dvKnown, "dvKnown", nKnown, "nKnown");
+    requireArray(dvUnknown, "dvUnknown", nUnknown, "nUnknown");
     std::vector<const Variable*> unknowns, knowns;
     for (size_t i = 0; i < nUnknown; ++i) {
       const Variable& v = variableAt(inst, vUnknown[i]);
@@ -356,7 +413,7 @@ fmi2Status fmi2EnterEventMode(fmi2Component c) {
 fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo* info) {
   return guarded(c, "fmi2NewDiscreteStates", [&](Instance& inst) {
     requireMode(inst, "fmi2NewDiscreteStates", {Mode::Event});
-    if (!info) throw FmiError("the event info pointer is null");
+    requirePointer(info, "fmi2eventInfo");
     const EventUpdate update = inst.component->newDiscreteStates();
     info->newDiscreteStatesNeeded = fmi2False;
     info->terminateSimulation = fmi2False;
@@ -380,6 +437,8 @@ fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean, fmi2Boolean
                                        fmi2Boolean* terminateSimulation) {
   return guarded(c, "fmi2CompletedIntegratorStep", [&](Instance& inst) {
     requireMode(inst, "fmi2CompletedIntegratorStep", {Mode::ContinuousTime});
+    requirePointer(enterEventMode, "enterEventMode");
+    requirePointer(terminateSimulation, "terminateSimulation");
     *enterEventMode = fmi2False;
     *terminateSimulation = fmi2False;
     return fmi2OK;
@@ -399,6 +458,7 @@ fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t n
   return guarded(c, "fmi2SetContinuousStates", [&](Instance& inst) {
     requireMode(inst, "fmi2SetContinuousStates", {Mode::ContinuousTime});
     requireCount(inst, "states", nx);
+    requireArray(x, "x", nx, "nx");
     for (size_t i = 0; i < nx; ++i)
       if (!std::isfinite(x[i])) throw FmiError("state " + std::to_string(i) + " is not finite");
     inst.component->setStates(x);
@@ -410,6 +470,7 @@ fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx
   return guarded(c, "fmi2GetDerivatives", [&](Instance& inst) {
     requireMode(inst, "fmi2GetDerivatives", {Mode::Initialization, Mode::Event, Mode::ContinuousTime, Mode::Terminated});
     requireCount(inst, "derivatives", nx);
+    requireArray(derivatives, "derivatives", nx, "nx");
     inst.component->getDerivatives(derivatives);
     return fmi2OK;
   });
@@ -425,6 +486,7 @@ fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real[], size_t ni) {
 fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
   return guarded(c, "fmi2GetContinuousStates", [&](Instance& inst) {
     requireCount(inst, "states", nx);
+    requireArray(x, "x", nx, "nx");
     inst.component->getStates(x);
     return fmi2OK;
   });
@@ -433,6 +495,7 @@ fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
 fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real nominals[], size_t nx) {
   return guarded(c, "fmi2GetNominalsOfContinuousStates", [&](Instance& inst) {
     requireCount(inst, "nominals", nx);
+    requireArray(nominals, "x_nominal", nx, "nx");
     size_t i = 0;
     for (const Variable& v : inst.component->variables())
       if (v.binding == Binding::State) nominals[i++] = std::isfinite(v.nominal) ? v.nominal : 1.0;

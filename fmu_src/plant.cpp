@@ -3,12 +3,28 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace orbiflex {
 
 namespace {
 // Tolerance of "at a time event", relative to the time.
 double eventTolerance(double t) { return 1e-9 * std::max(1.0, std::abs(t)); }
+
+// The pitch-roll-yaw sequence (Fig. 2-4) is singular at roll = +-90 deg: the map from the Euler
+// rates to the angular velocity (Eq. 2.2) loses rank as cos(roll) -> 0, and the equations of
+// motion grow as 1/cos(roll). Below |cos roll| = 1e-2 (within 0.57 deg of the singularity) that
+// map's condition number exceeds 100, two digits of the derivatives are lost: a warning.
+constexpr double kSingularityWarning = 1e-2;
+// At |cos roll| below this the mass matrix is singular to working precision.
+constexpr double kSingularityError = 1e-8;
+
+std::string degrees(double angle) {
+  std::ostringstream os;
+  os.precision(6);
+  os << angle * 180 / M_PI << " deg";
+  return os.str();
+}
 }  // namespace
 
 Plant::Plant(const Spacecraft& spacecraft)
@@ -90,13 +106,33 @@ void Plant::evaluateModel() {
   const int n = model_->coordinateCount();
   if (!evaluate(*model_, *data_, modelTime(), x_.head(n), x_.tail(n), inputs_)) {
     std::ostringstream os;
-    os << "equations of motion failed at t = " << time_
-       << " s: the mass matrix is not positive definite or a value is not finite (pitch = " << x_(0)
-       << " rad, roll = " << x_(1) << " rad, yaw = " << x_(2) << " rad)";
+    os << "equations of motion failed at t = " << time_ << " s: ";
+    if (std::abs(std::cos(x_(1))) < kSingularityError)
+      os << "the attitude is at the Euler-angle singularity of the pitch-roll-yaw sequence (roll = " << degrees(x_(1))
+         << ", |cos roll| = " << std::abs(std::cos(x_(1))) << "): pitch and yaw are not distinct there";
+    else
+      os << "the mass matrix is not positive definite or a value is not finite (pitch = " << x_(0)
+         << " rad, roll = " << x_(1) << " rad, yaw = " << x_(2) << " rad)";
     throw std::runtime_error(os.str());
   }
+  watchSingularity();
   evaluated_ = true;
 }
+
+// One warning each time the attitude comes near the singularity.
+void Plant::watchSingularity() {
+  const double c = std::abs(std::cos(x_(1)));
+  if (c < kSingularityWarning && !nearSingularity_) {
+    std::ostringstream os;
+    os << "at t = " << time_ << " s the attitude is near the Euler-angle singularity of the pitch-roll-yaw sequence "
+       << "(roll = " << degrees(x_(1)) << ", |cos roll| = " << c << " < " << kSingularityWarning
+       << "): the derivatives grow as 1/cos(roll)";
+    warning_ = os.str();
+  }
+  nearSingularity_ = c < kSingularityWarning;
+}
+
+std::string Plant::takeWarning() { return std::exchange(warning_, std::string()); }
 
 double Plant::get(const Variable& v) {
   switch (v.binding) {
@@ -117,7 +153,19 @@ double Plant::get(const Variable& v) {
   return 0;
 }
 
+// Parameters are checked together when the Model is built from them (Spacecraft::validate):
+// before initialization ends at fmi2ExitInitializationMode, later (event mode) here.
+void Plant::check(const Variable& v, double value) const {
+  Component::check(v, value);
+  if (v.binding == Binding::Parameter && initialized_) {
+    Spacecraft candidate = spacecraft_;
+    parameter(candidate, v) = value;
+    candidate.validate();
+  }
+}
+
 void Plant::set(const Variable& v, double value) {
+  check(v, value);
   switch (v.binding) {
     case Binding::State:
       if (initialized_) throw std::invalid_argument(v.name + " is a state: set it before initialization ends");
@@ -206,10 +254,25 @@ std::vector<double> Plant::save() const {
 void Plant::restore(const std::vector<double>& s) {
   std::size_t parameters = 0;
   for (const Variable& v : variables_->all()) parameters += v.binding == Binding::Parameter;
-  const std::size_t nx = x_.size();
-  if (s.size() != 5 + nx + 6 + parameters)
-    throw std::invalid_argument("the FMU state belongs to another model (" + std::to_string(s.size()) +
-                                " numbers, expected " + std::to_string(5 + nx + 6 + parameters) + ")");
+  const std::size_t nx = x_.size(), size = 5 + nx + 6 + parameters;
+  if (s.size() != size)
+    throw std::invalid_argument("the FMU state has " + std::to_string(s.size()) + " numbers, this model " +
+                                std::to_string(size));
+  if (s[0] != 0 && s[0] != 1) throw std::invalid_argument("the FMU state's initialization flag is not 0 or 1");
+  if (!std::isfinite(s[1]) || !std::isfinite(s[2])) throw std::invalid_argument("the FMU state's time is not finite");
+  if (std::isnan(s[3]) || std::isnan(s[4])) throw std::invalid_argument("the FMU state's event times are NaN");
+  // Every value as set() checks it, and the parameters together, before anything changes.
+  Spacecraft candidate = spacecraft_;
+  std::size_t k = 11 + nx;
+  for (const Variable& v : variables_->all()) {
+    if (v.binding == Binding::State) Component::check(v, s[5 + v.index]);
+    if (v.binding == Binding::Input) Component::check(v, s[5 + nx + v.index]);
+    if (v.binding == Binding::Parameter) {
+      Component::check(v, s[k]);
+      parameter(candidate, v) = s[k++];
+    }
+  }
+  candidate.validate();
   initialized_ = s[0] != 0;
   time_ = s[1];
   startTime_ = s[2];
@@ -218,9 +281,7 @@ void Plant::restore(const std::vector<double>& s) {
   for (std::size_t i = 0; i < nx; ++i) x_(i) = s[5 + i];
   for (int i = 0; i < 3; ++i) inputs_.generalizedTorque(i) = s[5 + nx + i];
   for (int i = 0; i < 3; ++i) inputs_.bodyTorque(i) = s[8 + nx + i];
-  std::size_t k = 11 + nx;
-  for (const Variable& v : variables_->all())
-    if (v.binding == Binding::Parameter) parameter(spacecraft_, v) = s[k++];
+  spacecraft_ = candidate;
   modelStale_ = true;
   refreshModel();
 }

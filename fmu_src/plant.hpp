@@ -29,6 +29,7 @@ class Plant : public Component {
 
   double get(const Variable& v) override;
   void set(const Variable& v, double value) override;
+  void check(const Variable& v, double value) const override;
   void getStates(double x[]) const override;
   void setStates(const double x[]) override;
   void getDerivatives(double dx[]) override;
@@ -37,6 +38,7 @@ class Plant : public Component {
                              const double seed[], double result[]) override;
   std::vector<double> save() const override;
   void restore(const std::vector<double>& state) override;
+  std::string takeWarning() override;
 
   const Model& model() const { return *model_; }
   const Data& data() const { return *data_; }
@@ -44,6 +46,7 @@ class Plant : public Component {
  private:
   void refreshModel();
   void evaluateModel();
+  void watchSingularity();
   double modelTime() const;
 
   Spacecraft spacecraft_;         // the tunable parameters live here
@@ -58,6 +61,8 @@ class Plant : public Component {
   double pendingEvent_ = 0;       // next time event (deployment start or stop), since start
   double processedEvent_ = -1;    // the last one whose impulse was applied
   bool initialized_ = false, modelStale_ = false, evaluated_ = false;
+  bool nearSingularity_ = false;  // |cos roll| < kSingularityWarning at the last evaluation
+  std::string warning_;
 };
 
 }  // namespace orbiflex

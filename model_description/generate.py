@@ -12,7 +12,6 @@ from __future__ import annotations
 import json
 import math
 import sys
-import uuid
 import xml.etree.ElementTree as ET
 
 #: SI base-unit exponents and display units of every unit the core uses.
@@ -82,7 +81,7 @@ def _unknowns(parent: ET.Element, tag: str, variables: list[dict], key: str) -> 
 def render(table: dict) -> str:
     """Return the text of modelDescription.xml for a variable table."""
     variables = table["variables"]
-    guid = "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, json.dumps(table, sort_keys=True))) + "}"
+    guid = table["token"]   # the binary's own identity of these resources (fmu_src/fmu_state.hpp)
     root = ET.Element("fmiModelDescription", {
         "fmiVersion": "2.0",
         "modelName": table["name"],
@@ -103,6 +102,8 @@ def render(table: dict) -> str:
     root.append(_unit_definitions({v["unit"] for v in variables if v["unit"]}, units))
     cats = ET.SubElement(root, "LogCategories")
     ET.SubElement(cats, "Category", name="logStatusError", description="Errors")
+    ET.SubElement(cats, "Category", name="logStatusWarning",
+                  description="Warnings (e.g. an attitude near the Euler-angle singularity, |cos roll| < 1e-2)")
     ET.SubElement(cats, "Category", name="logAll", description="Everything")
     ET.SubElement(root, "DefaultExperiment", startTime="0.0", stopTime=_fmt(table["period"]),
                   tolerance="1e-08", stepSize=_fmt(table["output_interval"]))

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../component.hpp"
+#include "../fmu_state.hpp"
 
 int main(int argc, char** argv) {
   using namespace orbiflex;
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
     const ComponentInfo info = component->info();
     nlohmann::json out;
     out["name"] = info.name;
+    out["token"] = modelToken(directory, *component);
     out["description"] = info.description;
     out["period"] = info.stopTime;
     out["output_interval"] = info.outputInterval;
