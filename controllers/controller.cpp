@@ -48,6 +48,7 @@ int Controller::addState(const std::string& name, const std::string& unit, const
 }
 
 void Controller::finishTable() {
+  for (const Variable& v : solver_.variables()) vars_.push_back(v);
   std::vector<int> inputs, states;
   for (std::size_t vr = 0; vr < vars_.size(); ++vr) {
     if (vars_[vr].binding == Binding::Input) inputs.push_back(static_cast<int>(vr));
@@ -98,6 +99,7 @@ void Controller::reset() {
   p_ = initialParameters_;
   x_ = initialStates_;
   std::fill(u_.begin(), u_.end(), 0.0);
+  solver_ = SolverSettings{};
   time_ = startTime_ = 0;
   initialized_ = false;
   computed_ = false;
@@ -121,6 +123,7 @@ double Controller::get(const Variable& v) {
     case Binding::State: return x_[v.index];
     case Binding::Input: return u_[v.index];
     case Binding::Parameter: return p_[v.index];
+    case Binding::Solver: return solver_.value(v);
     case Binding::Derivative: ensureComputed(); return dx_[v.index];
     case Binding::Output: ensureComputed(); return y_[v.index];
   }
@@ -144,6 +147,7 @@ void Controller::set(const Variable& v, double value) {
       p_[v.index] = value;
       parametersChanged();
       break;
+    case Binding::Solver: solver_.set(v, value); break;
     default: throw std::invalid_argument(v.name + " (" + v.causality + ") cannot be set");
   }
   computed_ = false;
@@ -166,29 +170,37 @@ void Controller::directionalDerivative(const std::vector<const Variable*>&, cons
   throw std::logic_error("the controller FMUs do not provide directional derivatives");
 }
 
-// Layout: [initialized, time, startTime, x..., u..., p...].
+// Layout: [initialized, time, startTime, x..., u..., p..., solver tolerance, solver max step].
 std::vector<double> Controller::save() const {
   std::vector<double> s{initialized_ ? 1.0 : 0.0, time_, startTime_};
   s.insert(s.end(), x_.begin(), x_.end());
   s.insert(s.end(), u_.begin(), u_.end());
   s.insert(s.end(), p_.begin(), p_.end());
+  s.push_back(solver_.tolerance);
+  s.push_back(solver_.maxStep);
   return s;
 }
 
 void Controller::restore(const std::vector<double>& s) {
-  const std::size_t nx = x_.size(), nu = u_.size(), np = p_.size();
-  if (s.size() != 3 + nx + nu + np)
+  const std::size_t nx = x_.size(), nu = u_.size(), np = p_.size(), size = 3 + nx + nu + np + 2;
+  if (s.size() != size)
     throw std::invalid_argument("the FMU state has " + std::to_string(s.size()) + " numbers, this controller " +
-                                std::to_string(3 + nx + nu + np));
+                                std::to_string(size));
   if (s[0] != 0 && s[0] != 1) throw std::invalid_argument("the FMU state's initialization flag is not 0 or 1");
   if (!std::isfinite(s[1]) || !std::isfinite(s[2])) throw std::invalid_argument("the FMU state's time is not finite");
   const double* x = s.data() + 3;
   const double* u = x + nx;
   const double* p = u + nu;
+  const double* solver = p + np;
+  SolverSettings settings = solver_;
   for (const Variable& v : vars_) {  // every value as set() checks it, before anything changes
     if (v.binding == Binding::State) check(v, x[v.index]);
     if (v.binding == Binding::Input) check(v, u[v.index]);
     if (v.binding == Binding::Parameter) check(v, p[v.index]);
+    if (v.binding == Binding::Solver) {
+      check(v, solver[v.index]);
+      settings.set(v, solver[v.index]);
+    }
   }
   initialized_ = s[0] != 0;
   time_ = s[1];
@@ -196,6 +208,7 @@ void Controller::restore(const std::vector<double>& s) {
   std::copy(x, x + nx, x_.begin());
   std::copy(u, u + nu, u_.begin());
   std::copy(p, p + np, p_.begin());
+  solver_ = settings;
   computed_ = false;
   parametersChanged();
 }
