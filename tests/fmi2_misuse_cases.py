@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import (FMU2Model, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+from fmpy.fmi2 import (FMU2Model, FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2EventInfo, fmi2FMUstate)
 from fmpy.fmi1 import FMICallException
 
@@ -54,11 +54,13 @@ def replace_value(blob: bytes, old: float, new: float) -> bytes:
 class Fmu:
     """One instance of an FMU, with every logged message kept."""
 
-    def __init__(self, fmu_path: Path, *, unzip: Path | None = None, instantiate: bool = True):
+    def __init__(self, fmu_path: Path, *, unzip: Path | None = None, instantiate: bool = True, cs: bool = False):
         self.md = read_model_description(str(fmu_path))
-        self.dir = unzip or Path(extract(str(fmu_path), unzipdir=str(TMP / fmu_path.stem)))
-        self.id = self.md.modelExchange.modelIdentifier
-        self.fmu = FMU2Model(guid=self.md.guid, unzipDirectory=str(self.dir), modelIdentifier=self.id,
+        self.cs = cs
+        self.dir = unzip or Path(extract(str(fmu_path), unzipdir=tempfile.mkdtemp(dir=TMP)))
+        self.id = (self.md.coSimulation if cs else self.md.modelExchange).modelIdentifier
+
+        self.fmu = (FMU2Slave if cs else FMU2Model)(guid=self.md.guid, unzipDirectory=str(self.dir), modelIdentifier=self.id,
                              instanceName=fmu_path.stem)
         self.messages: list[tuple[int, str, str]] = []
         self.nx = self.md.numberOfContinuousStates
@@ -80,7 +82,7 @@ class Fmu:
 
     def instantiate(self, guid: bytes | None = ...):
         guid = self.md.guid.encode() if guid is ... else guid
-        self.fmu.component = self.fmu.fmi2Instantiate(self.fmu.instanceName.encode(), 0, guid,
+        self.fmu.component = self.fmu.fmi2Instantiate(self.fmu.instanceName.encode(), 1 if self.cs else 0, guid,
                                                       (self.dir / "resources").as_uri().encode(),
                                                       ctypes.byref(self._callbacks), 0, 0)
         return self.fmu.component
@@ -92,14 +94,20 @@ class Fmu:
             f.setReal([self.vr[name]], [value])
         f.enterInitializationMode()
         f.exitInitializationMode()
-        f.newDiscreteStates()
-        f.enterContinuousTimeMode()
+        if not self.cs:
+            f.newDiscreteStates()
+            f.enterContinuousTimeMode()
         self.earlier = (f.getFMUstate(), self.derivatives()) if keep_earlier else None
 
     def derivatives(self) -> np.ndarray:
-        dx = (ctypes.c_double * max(self.nx, 1))()
-        self.fmu.fmi2GetDerivatives(self.fmu.component, dx, self.nx)
-        out = np.array(dx[:self.nx])
+        """The state derivatives (Model Exchange), or the states and rates (Co-Simulation)."""
+        if self.cs:
+            out = np.array(self.fmu.getReal([v.valueReference for v in self.md.modelVariables
+                                             if v.causality == "output"]))
+        else:
+            dx = (ctypes.c_double * max(self.nx, 1))()
+            self.fmu.fmi2GetDerivatives(self.fmu.component, dx, self.nx)
+            out = np.array(dx[:self.nx])
         if not np.all(np.isfinite(out)):
             raise Failure(f"derivatives not finite: {out}")
         return out
@@ -374,6 +382,67 @@ def roll_near_90_deg_warns_once(d):
     for text, angle in ((first[0], "89.99"), (again[1][0], "-89.99")):
         if "near the Euler-angle singularity" not in text or f"roll = {angle}" not in text:
             raise Failure(f"the warning does not name the singularity and the angle: {text}")
+    m.still_usable()
+
+
+# ---- Co-Simulation ----------------------------------------------------------------------------------
+def cs_case(name, act, needles, *, initialize=True, stop_time=None):
+    def run(d):
+        m = Fmu(d / "fel.fmu", cs=True)
+        if initialize:
+            if stop_time is not None:
+                m.fmu.fmi2SetupExperiment(m.fmu.component, 0, 0.0, 0.0, 1, stop_time)
+                m.fmu.enterInitializationMode()
+                m.fmu.exitInitializationMode()
+                m.earlier = (m.fmu.getFMUstate(), m.derivatives())
+            else:
+                m.initialize()
+        m.refused(*act(m), needles=needles)
+        if not initialize:
+            m.initialize()
+        m.fmu.doStep(0.0, 10.0)   # still steps
+        m.still_usable()
+    run.__name__ = name
+    CASES[name] = run
+
+
+cs_case("cs_step_before_initialization", lambda m: (m.fmu.fmi2DoStep, 0.0, 1.0, 1),
+        ("fmi2DoStep", "not allowed in Instantiated"), initialize=False)
+cs_case("cs_step_negative", lambda m: (m.fmu.fmi2DoStep, 0.0, -1.0, 1), ("fmi2DoStep", "communicationStepSize"))
+cs_case("cs_step_nan", lambda m: (m.fmu.fmi2DoStep, 0.0, math.nan, 1), ("fmi2DoStep", "communicationStepSize"))
+cs_case("cs_step_infinite", lambda m: (m.fmu.fmi2DoStep, 0.0, math.inf, 1), ("fmi2DoStep", "communicationStepSize"))
+cs_case("cs_step_past_stop_time", lambda m: (m.fmu.fmi2DoStep, 0.0, 100.0, 1), ("fmi2DoStep", "stop time"),
+        stop_time=50.0)
+cs_case("cs_step_from_another_time", lambda m: (m.fmu.fmi2DoStep, 5.0, 1.0, 1),
+        ("fmi2DoStep", "currentCommunicationPoint"))
+cs_case("cs_real_status_out_null", lambda m: (m.fmu.fmi2GetRealStatus, 2, None), ("fmi2GetRealStatus", "value"))
+cs_case("cs_boolean_status_out_null", lambda m: (m.fmu.fmi2GetBooleanStatus, 3, None),
+        ("fmi2GetBooleanStatus", "value"))
+cs_case("cs_get_real_value_null", lambda m: (m.fmu.fmi2GetReal, vrs(m), 2, None), ("fmi2GetReal", "value"))
+
+
+@case
+def cs_model_exchange_state_refused(d):
+    """A Model Exchange state (same FMU, continuous-time mode) into a Co-Simulation instance."""
+    blob = started(d / "fel.fmu").state_bytes()
+    m = started(d / "fel.fmu", cs=True)
+    m.refused(m.fmu.fmi2DeSerializeFMUstate, blob, len(blob), ctypes.byref(fmi2FMUstate()),
+              needles=("fmi2DeSerializeFMUstate", "ContinuousTimeMode"))
+    m.still_usable()
+
+
+@case
+def cs_forged_state_refused(d):
+    """A Co-Simulation state holding a negative mass (checksum recomputed) is refused whole."""
+    m = Fmu(d / "fel.fmu", cs=True)
+    m.initialize({"avionics.mass": 123456.75})
+    m.fmu.doStep(0.0, 10.0)
+    good = m.derivatives()
+    state = m.fmu.deSerializeFMUstate(replace_value(m.state_bytes(), 123456.75, -1.0))
+    m.refused(m.fmu.fmi2SetFMUstate, state, needles=("fmi2SetFMUstate", "mass must be > 0"))
+    if not np.array_equal(m.derivatives(), good):
+        raise Failure("the refused state changed the instance")
+    m.fmu.doStep(10.0, 10.0)
     m.still_usable()
 
 
