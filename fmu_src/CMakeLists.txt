@@ -21,8 +21,8 @@ find_package(nlohmann_json 3 REQUIRED)
 # the FMU needs no SUNDIALS at run time.
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode)
 
-# FMI 2.0 headers as shipped by fmpy (passed in by build.sh).
-set(FMI2_HEADERS "" CACHE PATH "directory holding fmi2Functions.h")
+# FMI 2.0 and 3.0 headers as shipped by fmpy (passed in by build.sh).
+set(FMI2_HEADERS "" CACHE PATH "directory holding fmi2Functions.h and fmi3Functions.h")
 
 add_library(orbiflex_model STATIC
   model/orbit.cpp model/modes.cpp model/spacecraft.cpp model/body.cpp
@@ -50,7 +50,7 @@ target_compile_options(orbiflex_cosimulation PRIVATE -Wall -Wextra)
 
 # One generic shared library for every FMU: it reads resources/spacecraft.json,
 # or resources/controller.json for a controller.
-add_library(orbiflex_fmu SHARED fmi2_api.cpp)
+add_library(orbiflex_fmu SHARED fmi2_api.cpp fmi3_api.cpp)
 target_include_directories(orbiflex_fmu PRIVATE ${FMI2_HEADERS})
 target_link_libraries(orbiflex_fmu PRIVATE orbiflex_cosimulation)
 target_compile_options(orbiflex_fmu PRIVATE -Wall -Wextra)

@@ -18,6 +18,7 @@
 #include "component.hpp"
 #include "cosimulation.hpp"
 #include "fmi2Functions.h"
+#include "fmi_common.hpp"
 #include "fmu_state.hpp"
 
 namespace {
@@ -27,9 +28,6 @@ using namespace orbiflex;
 // Event and ContinuousTime are Model Exchange's, StepComplete and StepFailed Co-Simulation's.
 enum class Mode { Instantiated, Initialization, Event, ContinuousTime, StepComplete, StepFailed, Terminated, Error };
 constexpr auto kModeCount = static_cast<std::uint32_t>(Mode::Error) + 1;
-
-// modelDescription.xml's LogCategories (model_description/generate.py).
-const char* const kCategories[] = {"logStatusError", "logStatusWarning", "logAll"};
 
 const char* modeName(Mode m) {
   switch (m) {
@@ -70,43 +68,13 @@ struct Instance {
   }
 };
 
-struct FmiError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-std::string resourcePath(const char* location) {
-  std::string s = location ? location : "";
-  if (s.rfind("file://", 0) == 0) {
-    s = s.substr(7);
-    if (s.rfind("localhost/", 0) == 0) s = s.substr(9);
-  } else if (s.rfind("file:", 0) == 0) {
-    s = s.substr(5);
-  }
-  std::string out;  // percent-decoding
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size()) {
-      out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-      i += 2;
-    } else {
-      out += s[i];
-    }
-  }
-  if (!out.empty() && out.back() != '/') out += '/';
-  return out;
-}
-
 void requireMode(const Instance& c, const std::string& function, std::initializer_list<Mode> allowed) {
   for (Mode m : allowed)
     if (c.mode == m) return;
   throw FmiError(function + " is not allowed in " + modeName(c.mode));
 }
 
-const Variable& variableAt(const Instance& c, fmi2ValueReference vr) {
-  const auto& all = c.component->variables();
-  if (vr >= all.size()) throw FmiError("value reference " + std::to_string(vr) + " does not exist (the model has " +
-                                       std::to_string(all.size()) + " variables)");
-  return all[vr];
-}
+const Variable& variableAt(const Instance& c, fmi2ValueReference vr) { return variableAt(*c.component, vr); }
 
 // fmi2SetReal of one variable: states before initialization ends, tunable
 // parameters outside continuous-time mode, inputs always.
@@ -119,31 +87,11 @@ void setValue(Instance& c, const Variable& v, double value) {
   c.component->set(v, value);
 }
 
-// A pointer argument that must not be NULL, or an array that must not be NULL when it has n > 0 entries.
-void requirePointer(const void* p, const char* argument) {
-  if (!p) throw FmiError(std::string("argument ") + argument + " is NULL");
-}
-void requireArray(const void* p, const char* argument, size_t n, const char* count) {
-  if (!p && n > 0) throw FmiError(std::string("argument ") + argument + " is NULL with " + count + " = " + std::to_string(n));
-}
-
-// An FMU state handed in by the importer: one of this FMU's (fmu_state.hpp), else FmiError saying why.
 FmuState& stateOf(const Instance& c, fmi2FMUstate state, const char* argument) {
-  requirePointer(state, argument);
-  auto& s = *static_cast<FmuState*>(state);
-  try {
-    checkState(s, c.token, *c.component, kModeCount);
-  } catch (const std::invalid_argument& e) {
-    throw FmiError(std::string(argument) + " is refused: " + e.what());
-  }
-  return s;
+  return importedState(state, c.token, *c.component, kModeCount, argument);
 }
 
-void requireCount(const Instance& c, const char* what, size_t n) {
-  const auto expected = static_cast<size_t>(c.component->stateCount());
-  if (n != expected)
-    throw FmiError("expected " + std::to_string(expected) + " " + what + " (got " + std::to_string(n) + ")");
-}
+void requireCount(const Instance& c, const char* what, size_t n) { requireStateCount(*c.component, what, n); }
 
 CoSimulation& cosimulation(const Instance& c, const std::string& function) {
   if (!c.cosimulation) throw FmiError(function + " is a Co-Simulation function (the instance is Model Exchange)");
@@ -207,9 +155,7 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nC
     std::vector<std::string> chosen;
     for (size_t i = 0; i < nCategories; ++i) {
       requirePointer(categories[i], "categories[i]");
-      if (std::find_if(std::begin(kCategories), std::end(kCategories),
-                       [&](const char* k) { return std::strcmp(k, categories[i]) == 0; }) == std::end(kCategories))
-        throw FmiError(std::string("log category ") + categories[i] + " does not exist");
+      requireLogCategory(categories[i]);
       chosen.emplace_back(categories[i]);
     }
     inst.loggingOn = loggingOn;
@@ -230,7 +176,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
       throw FmiError("fmuType must be fmi2ModelExchange or fmi2CoSimulation (got " + std::to_string(fmuType) + ")");
     requirePointer(fmuResourceLocation, "fmuResourceLocation");
     requirePointer(fmuGUID, "fmuGUID");
-    const std::string resources = resourcePath(fmuResourceLocation);
+    const std::string resources = resourceDirectory(fmuResourceLocation);
     inst->component = makeComponent(resources);
     inst->token = modelToken(resources, *inst->component);
     if (inst->token != fmuGUID)

@@ -4,8 +4,8 @@ The variable table is produced by the C++ core itself (``orbiflex-describe``),
 the same table the FMU binds value references with, so the XML and the
 binary cannot disagree (DESIGN §2).
 
-Usage: ``python -m model_description.generate TABLE.json OUT.xml`` or
-:func:`render` from Python.
+Usage: ``python -m model_description.generate TABLE.json OUT.xml [FMI_VERSION]`` (2, the
+default, or 3) or :func:`render` from Python.
 """
 from __future__ import annotations
 
@@ -78,14 +78,74 @@ def _unknowns(parent: ET.Element, tag: str, variables: list[dict], key: str) -> 
         ET.SubElement(group, "Unknown", index=str(v["vr"] + 1), dependencies=deps)
 
 
-def render(table: dict) -> str:
-    """Return the text of modelDescription.xml for a variable table."""
+def _log_categories(root: ET.Element) -> None:
+    """fmu_src/fmi_common.hpp's kLogCategories."""
+    cats = ET.SubElement(root, "LogCategories")
+    ET.SubElement(cats, "Category", name="logStatusError", description="Errors")
+    ET.SubElement(cats, "Category", name="logStatusWarning",
+                  description="Warnings (e.g. an attitude near the Euler-angle singularity, |cos roll| < 1e-2)")
+    ET.SubElement(cats, "Category", name="logAll", description="Everything")
+
+
+def _default_experiment(root: ET.Element, table: dict) -> None:
+    tolerance = next(v["start"] for v in table["variables"] if v["name"] == "solver.tolerance")
+    ET.SubElement(root, "DefaultExperiment", startTime="0.0", stopTime=_fmt(table["period"]),
+                  tolerance=_fmt(tolerance), stepSize=_fmt(table["output_interval"]))
+
+
+def _variable_attributes(v: dict) -> dict:
+    """Name, causality and the like (FMI 2 ScalarVariable, FMI 3 Float64)."""
+    attrs = {"name": v["name"], "valueReference": str(v["vr"]), "causality": v["causality"],
+             "variability": v["variability"]}
+    if v["description"]:
+        attrs["description"] = v["description"]
+    if v["initial"]:
+        attrs["initial"] = v["initial"]
+    return attrs
+
+
+def _real_attributes(v: dict, units: dict) -> dict:
+    """Unit, display unit, start and nominal (FMI 2 Real, FMI 3 Float64)."""
+    real = {}
+    if v["unit"]:
+        real["unit"] = v["unit"]
+        displays = units[v["unit"]][1]
+        if displays and (v["unit"].startswith("rad") or v["unit"] in ("1/s", "1/s2")):
+            real["displayUnit"] = displays[0][0]   # degrees; gains in orbit-rate units
+    if "start" in v:
+        real["start"] = _fmt(v["start"])
+    if "nominal" in v:
+        real["nominal"] = _fmt(v["nominal"])
+    return real
+
+
+def _structure(variables: list[dict]) -> tuple[list[dict], list[dict], list[dict]]:
+    """Outputs, state derivatives and initial unknowns of ModelStructure."""
+    outputs = [v for v in variables if v["causality"] == "output"]
+    derivatives = [v for v in variables if "derivative_of" in v]
+    # States are outputs too (with an exact start value, so not initial unknowns).
+    initial = sorted([v for v in outputs if v["initial"] != "exact"] + derivatives, key=lambda v: v["vr"])
+    return outputs, derivatives, initial
+
+
+def _text(root: ET.Element) -> str:
+    ET.indent(root)
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+
+
+def render(table: dict, fmi_version: int = 2) -> str:
+    """Return the text of modelDescription.xml (FMI 2.0 or 3.0) for a variable table."""
+    if fmi_version not in (2, 3):
+        raise ValueError(f"FMI version must be 2 or 3 (got {fmi_version!r})")
+    return _render_fmi2(table) if fmi_version == 2 else _render_fmi3(table)
+
+
+def _render_fmi2(table: dict) -> str:
     variables = table["variables"]
-    guid = table["token"]   # the binary's own identity of these resources (fmu_src/fmu_state.hpp)
     root = ET.Element("fmiModelDescription", {
         "fmiVersion": "2.0",
         "modelName": table["name"],
-        "guid": guid,
+        "guid": table["token"],   # the binary's own identity of these resources (fmu_src/fmu_state.hpp)
         "description": table.get("description", ""),
         "generationTool": "orbiflex",
         "variableNamingConvention": "structured",
@@ -111,58 +171,80 @@ def render(table: dict) -> str:
     })
     units = _units(table)
     root.append(_unit_definitions({v["unit"] for v in variables if v["unit"]}, units))
-    cats = ET.SubElement(root, "LogCategories")
-    ET.SubElement(cats, "Category", name="logStatusError", description="Errors")
-    ET.SubElement(cats, "Category", name="logStatusWarning",
-                  description="Warnings (e.g. an attitude near the Euler-angle singularity, |cos roll| < 1e-2)")
-    ET.SubElement(cats, "Category", name="logAll", description="Everything")
-    tolerance = next(v["start"] for v in variables if v["name"] == "solver.tolerance")
-    ET.SubElement(root, "DefaultExperiment", startTime="0.0", stopTime=_fmt(table["period"]),
-                  tolerance=_fmt(tolerance), stepSize=_fmt(table["output_interval"]))
+    _log_categories(root)
+    _default_experiment(root, table)
 
     mv = ET.SubElement(root, "ModelVariables")
     for v in variables:
-        attrs = {"name": v["name"], "valueReference": str(v["vr"]), "causality": v["causality"],
-                 "variability": v["variability"]}
-        if v["description"]:
-            attrs["description"] = v["description"]
-        if v["initial"]:
-            attrs["initial"] = v["initial"]
-        sv = ET.SubElement(mv, "ScalarVariable", attrs)
-        real = {}
-        if v["unit"]:
-            real["unit"] = v["unit"]
-            displays = units[v["unit"]][1]
-            if displays and (v["unit"].startswith("rad") or v["unit"] in ("1/s", "1/s2")):
-                real["displayUnit"] = displays[0][0]   # degrees; gains in orbit-rate units
-        if "start" in v:
-            real["start"] = _fmt(v["start"])
-        if "nominal" in v:
-            real["nominal"] = _fmt(v["nominal"])
+        sv = ET.SubElement(mv, "ScalarVariable", _variable_attributes(v))
+        real = _real_attributes(v, units)
         if "derivative_of" in v:
             real["derivative"] = str(v["derivative_of"] + 1)
         ET.SubElement(sv, "Real", real)
 
     ms = ET.SubElement(root, "ModelStructure")
-    outputs = [v for v in variables if v["causality"] == "output"]
-    derivatives = [v for v in variables if "derivative_of" in v]
+    outputs, derivatives, initial = _structure(variables)
     _unknowns(ms, "Outputs", outputs, "dependencies")
     _unknowns(ms, "Derivatives", derivatives, "dependencies")
-    # States are outputs too (with an exact start value, so not initial unknowns).
-    initial = sorted([v for v in outputs if v["initial"] != "exact"] + derivatives, key=lambda v: v["vr"])
     _unknowns(ms, "InitialUnknowns", initial, "initial_dependencies")
-    ET.indent(root)
-    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+    return _text(root)
+
+
+def _render_fmi3(table: dict) -> str:
+    """FMI 3.0: Float64 variables, dependencies and derivatives by value reference, instantiationToken."""
+    variables = table["variables"]
+    root = ET.Element("fmiModelDescription", {
+        "fmiVersion": "3.0",
+        "modelName": table["name"],
+        "instantiationToken": table["token"],
+        "description": table.get("description", ""),
+        "generationTool": "orbiflex",
+        "variableNamingConvention": "structured",
+    })
+    common = {
+        "modelIdentifier": "orbiflex",
+        "canGetAndSetFMUState": "true",
+        "canSerializeFMUState": "true",
+        "providesDirectionalDerivatives": "true" if table.get("provides_directional_derivative") else "false",
+    }
+    ET.SubElement(root, "ModelExchange", {**common, "needsCompletedIntegratorStep": "false"})
+    ET.SubElement(root, "CoSimulation", {
+        **common,
+        "canHandleVariableCommunicationStepSize": "true",
+        "maxOutputDerivativeOrder": "0",
+        "hasEventMode": "false",
+        "mightReturnEarlyFromDoStep": "false",
+    })
+    units = _units(table)
+    root.append(_unit_definitions({v["unit"] for v in variables if v["unit"]}, units))
+    _log_categories(root)
+    _default_experiment(root, table)
+
+    mv = ET.SubElement(root, "ModelVariables")
+    for v in variables:
+        attrs = {**_variable_attributes(v), **_real_attributes(v, units)}
+        if "derivative_of" in v:
+            attrs["derivative"] = str(v["derivative_of"])
+        ET.SubElement(mv, "Float64", attrs)
+
+    ms = ET.SubElement(root, "ModelStructure")
+    outputs, derivatives, initial = _structure(variables)
+    for tag, group, key in (("Output", outputs, "dependencies"), ("ContinuousStateDerivative", derivatives, "dependencies"),
+                            ("InitialUnknown", initial, "initial_dependencies")):
+        for v in group:
+            ET.SubElement(ms, tag, valueReference=str(v["vr"]),
+                          dependencies=" ".join(str(d) for d in sorted(set(v[key]))))
+    return _text(root)
 
 
 def main(argv: list[str]) -> int:
-    if len(argv) != 3:
+    if len(argv) not in (3, 4):
         print(__doc__, file=sys.stderr)
         return 2
     with open(argv[1], encoding="utf-8") as f:
         table = json.load(f)
     with open(argv[2], "w", encoding="utf-8") as f:
-        f.write(render(table))
+        f.write(render(table, int(argv[3]) if len(argv) == 4 else 2))
     return 0
 
 

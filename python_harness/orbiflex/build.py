@@ -1,4 +1,4 @@
-"""Build an FMI 2.0 Model Exchange FMU from a spacecraft configuration.
+"""Build an FMI 2.0 (default) or 3.0 FMU, Model Exchange and Co-Simulation, from a spacecraft configuration.
 
 One generic shared library serves every spacecraft (DESIGN §1): the FMU is
 that library, the normalized configuration in ``resources/spacecraft.json``
@@ -68,8 +68,12 @@ def variable_table(resources: Path) -> dict:
     return json.loads(proc.stdout)
 
 
+#: Where each FMI version keeps the Linux x86-64 binary.
+BINARY_DIRECTORY = {2: "binaries/linux64", 3: "binaries/x86_64-linux"}
+
+
 def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None = None, *,
-              controller: dict | None = None) -> Path:
+              controller: dict | None = None, fmi_version: int = 2) -> Path:
     """Build ``OUTPUT`` (default ``build/fmus/<name>.fmu``) from a YAML configuration.
 
     Parameters
@@ -82,6 +86,8 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
         Build a controller FMU for this spacecraft instead of the spacecraft
         itself: the content of its ``resources/controller.json`` (see
         :func:`orbiflex.controller_fmus.controller_resources`).
+    fmi_version : 2 or 3
+        FMI 2.0 (default) or FMI 3.0; the same binary serves both.
 
     Returns
     -------
@@ -89,6 +95,8 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
         The written FMU. An existing file is replaced only once the new FMU
         is complete, so a failed build leaves it intact.
     """
+    if fmi_version not in BINARY_DIRECTORY:
+        raise BuildError(f"FMI version must be 2 or 3 (got {fmi_version!r})")
     cfg = load_config(config_path)
     output = Path(output) if output else REPO / "build" / "fmus" / f"{Path(config_path).stem}.fmu"
     output.parent.mkdir(parents=True, exist_ok=True)
@@ -99,14 +107,14 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
         if controller is not None:
             (resources / "controller.json").write_text(json.dumps(controller, indent=1))
         try:
-            xml = render(variable_table(resources))
+            xml = render(variable_table(resources), fmi_version)
         except BuildError as error:
             what = f"{config_path}" + (f" ({controller['type']} controller)" if controller is not None else "")
             raise BuildError(f"{what}: {error}") from None
         partial = output.with_suffix(".fmu.partial")
         with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
             z.writestr("modelDescription.xml", xml)
-            z.write(library, "binaries/linux64/orbiflex.so")
+            z.write(library, f"{BINARY_DIRECTORY[fmi_version]}/orbiflex.so")
             for resource in sorted(resources.iterdir()):
                 z.write(resource, "resources/" + resource.name)
             z.write(config_path, "resources/" + Path(config_path).name)

@@ -74,6 +74,8 @@ def _parser():
                        "(default build/fmus/<name>.fmu, or <name>_<controller>.fmu)")
     build.add_argument("--controller", choices=("flt", "qclc", "qolc", "pd"),
                        help="build this controller FMU for the spacecraft instead of the spacecraft")
+    build.add_argument("--fmi-version", type=int, choices=(2, 3), default=2,
+                       help="FMI 2.0 (default) or 3.0; Model Exchange and Co-Simulation either way")
     build.set_defaults(command=_build)
 
     control = commands.add_parser("control", help="closed loop: the spacecraft under a controller, with metrics")
@@ -157,9 +159,10 @@ def _build(arguments):
     from .controller_fmus import build_controller_fmu
 
     if arguments.controller:
-        print(build_controller_fmu(arguments.config, arguments.controller, arguments.output))
+        print(build_controller_fmu(arguments.config, arguments.controller, arguments.output,
+                                   fmi_version=arguments.fmi_version))
     else:
-        print(build_fmu(arguments.config, arguments.output))
+        print(build_fmu(arguments.config, arguments.output, fmi_version=arguments.fmi_version))
 
 
 def _control(arguments):
