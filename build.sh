@@ -3,10 +3,12 @@
 #   ./build.sh         install dependencies, build the core and every FMU, run the demo
 #   ./build.sh fmus    install dependencies, build the core and build/fmus/*.fmu
 #   ./build.sh test    install dependencies, build everything, run the test suite
+#   ./build.sh sanitize  the core with AddressSanitizer + UndefinedBehaviorSanitizer (build/sanitize):
+#                      every FMI misuse case and orbiflex-check under the sanitizers
 set -euo pipefail
 cd "$(dirname "$0")"
 mode="${1:-all}"
-case "$mode" in all|fmus|test) ;; *) echo "usage: ./build.sh [fmus|test]" >&2; exit 2 ;; esac
+case "$mode" in all|fmus|test|sanitize) ;; *) echo "usage: ./build.sh [fmus|test|sanitize]" >&2; exit 2 ;; esac
 
 DEBIAN_PACKAGES=(g++ cmake make libeigen3-dev nlohmann-json3-dev libsundials-dev python3-pip)
 
@@ -41,7 +43,7 @@ build_fmus() {
 
 install_dependencies
 build_core
-build_fmus
+[ "$mode" = sanitize ] || build_fmus
 case "$mode" in
   fmus) ;;
   all)
@@ -49,6 +51,10 @@ case "$mode" in
     mkdir -p out
     python3 -m orbiflex simulate configs/ng_satellite.yaml --orbits 1 \
       --output out/ng_satellite.csv --plot out/ng_satellite.png
+    ;;
+  sanitize)
+    echo "== FMI misuse cases and orbiflex-check under ASan + UBSan (tests/test_sanitizers.py)"
+    ORBIFLEX_SANITIZE_ALL=1 python3 -m pytest -q tests/test_sanitizers.py
     ;;
   test)
     echo "== test suite"

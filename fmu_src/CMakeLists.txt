@@ -8,10 +8,11 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-# AddressSanitizer + UndefinedBehaviorSanitizer on everything (./build.sh sanitize).
+# AddressSanitizer + UndefinedBehaviorSanitizer on everything (tests/test_sanitizers.py,
+# ./build.sh sanitize), at -O1 with line tables: quick enough to build and to run.
 option(ORBIFLEX_SANITIZE "build with -fsanitize=address,undefined" OFF)
 if(ORBIFLEX_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-O1 -g1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
