@@ -174,14 +174,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
   try {
     if (fmuType != fmi2ModelExchange && fmuType != fmi2CoSimulation)
       throw FmiError("fmuType must be fmi2ModelExchange or fmi2CoSimulation (got " + std::to_string(fmuType) + ")");
-    requirePointer(fmuResourceLocation, "fmuResourceLocation");
-    requirePointer(fmuGUID, "fmuGUID");
-    const std::string resources = resourceDirectory(fmuResourceLocation);
-    inst->component = makeComponent(resources);
-    inst->token = modelToken(resources, *inst->component);
-    if (inst->token != fmuGUID)
-      throw FmiError(std::string("fmuGUID ") + fmuGUID + " is not this FMU's (" + inst->token +
-                     " in its modelDescription.xml)");
+    inst->component = identifiedComponent(fmuResourceLocation, "fmuResourceLocation", fmuGUID, "fmuGUID", inst->token);
     if (fmuType == fmi2CoSimulation) inst->cosimulation = std::make_unique<CoSimulation>(*inst->component);
     inst->log(fmi2OK, "logAll", "instantiated " + inst->component->info().name + " with " +
                                     std::to_string(inst->component->stateCount()) + " continuous states");
@@ -200,11 +193,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
                                fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
   return guarded(c, "fmi2SetupExperiment", [&](Instance& inst) {
     requireMode(inst, "fmi2SetupExperiment", {Mode::Instantiated});
-    if (!std::isfinite(startTime)) throw FmiError("startTime must be finite");
-    if (toleranceDefined && !(tolerance > 0 && tolerance < 1))
-      throw FmiError("tolerance must be > 0 and < 1 (got " + std::to_string(tolerance) + ")");
-    if (stopTimeDefined && !(std::isfinite(stopTime) && stopTime >= startTime))
-      throw FmiError("stopTime must be finite and >= startTime (got " + std::to_string(stopTime) + ")");
+    checkExperiment(toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime);
     inst.component->setStartTime(startTime);
     inst.toleranceDefined = toleranceDefined;
     inst.tolerance = tolerance;
@@ -387,19 +376,7 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
     requireArray(dvKnown, "dvKnown", nKnown, "nKnown");
     requireArray(dvUnknown, "dvUnknown", nUnknown, "nUnknown");
     std::vector<const Variable*> unknowns, knowns;
-    for (size_t i = 0; i < nUnknown; ++i) {
-      const Variable& v = variableAt(inst, vUnknown[i]);
-      if (v.binding != Binding::Derivative && v.binding != Binding::Output && v.binding != Binding::State)
-        throw FmiError("unknown " + v.name + " (" + v.causality + ") is neither a state derivative nor an output");
-      unknowns.push_back(&v);
-    }
-    for (size_t j = 0; j < nKnown; ++j) {
-      const Variable& v = variableAt(inst, vKnown[j]);
-      if (v.binding != Binding::State && v.binding != Binding::Input)
-        throw FmiError("known " + v.name + " (" + v.causality + ") is neither a state nor an input");
-      if (!std::isfinite(dvKnown[j])) throw FmiError("the seed of " + v.name + " is not finite");
-      knowns.push_back(&v);
-    }
+    directionalVariables(*inst.component, vUnknown, nUnknown, vKnown, nKnown, dvKnown, unknowns, knowns);
     inst.component->directionalDerivative(unknowns, knowns, dvKnown, dvUnknown);
     return fmi2OK;
   });
@@ -499,9 +476,7 @@ fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real nominals[
   return guarded(c, "fmi2GetNominalsOfContinuousStates", [&](Instance& inst) {
     requireCount(inst, "nominals", nx);
     requireArray(nominals, "x_nominal", nx, "nx");
-    size_t i = 0;
-    for (const Variable& v : inst.component->variables())
-      if (v.binding == Binding::State) nominals[i++] = std::isfinite(v.nominal) ? v.nominal : 1.0;
+    stateNominals(*inst.component, nominals);
     return fmi2OK;
   });
 }
@@ -535,14 +510,8 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
   return guarded(c, "fmi2DoStep", [&](Instance& inst) {
     CoSimulation& cs = cosimulation(inst, "fmi2DoStep");
     requireMode(inst, "fmi2DoStep", {Mode::StepComplete});
-    const double t = cs.time(), h = communicationStepSize, tolerance = 1e-9 * std::max(1.0, std::abs(t));
-    if (!(std::isfinite(h) && h > 0)) throw FmiError("communicationStepSize must be > 0 and finite (got " + std::to_string(h) + ")");
-    if (!(std::abs(currentCommunicationPoint - t) <= tolerance))
-      throw FmiError("currentCommunicationPoint " + std::to_string(currentCommunicationPoint) +
-                     " s is not the instance's time " + std::to_string(t) + " s");
-    if (t + h > inst.stopTime + tolerance)
-      throw FmiError("the step to " + std::to_string(t + h) + " s passes the stop time " + std::to_string(inst.stopTime) +
-                     " s of fmi2SetupExperiment");
+    const double t = cs.time(), h = communicationStepSize;
+    checkStep(t, currentCommunicationPoint, h, inst.stopTime);
     try {
       cs.doStep(h);
     } catch (const StepFailed& e) {

@@ -152,14 +152,7 @@ fmi3Instance instantiate(fmi3String instanceName, fmi3String token, fmi3String r
   inst->logMessage = logMessage;
   inst->loggingOn = loggingOn;
   try {
-    requirePointer(resourcePath, "resourcePath");
-    requirePointer(token, "instantiationToken");
-    const std::string resources = resourceDirectory(resourcePath);
-    inst->component = makeComponent(resources);
-    inst->token = modelToken(resources, *inst->component);
-    if (inst->token != token)
-      throw FmiError(std::string("instantiationToken ") + token + " is not this FMU's (" + inst->token +
-                     " in its modelDescription.xml)");
+    inst->component = identifiedComponent(resourcePath, "resourcePath", token, "instantiationToken", inst->token);
     if (coSimulation) inst->cosimulation = std::make_unique<CoSimulation>(*inst->component);
     inst->log(fmi3OK, "logAll", "instantiated " + inst->component->info().name + " with " +
                                     std::to_string(inst->component->stateCount()) + " continuous states");
@@ -233,11 +226,7 @@ fmi3Status fmi3EnterInitializationMode(fmi3Instance c, fmi3Boolean toleranceDefi
                                        fmi3Float64 startTime, fmi3Boolean stopTimeDefined, fmi3Float64 stopTime) {
   return guarded(c, "fmi3EnterInitializationMode", [&](Instance& inst) {
     requireMode(inst, "fmi3EnterInitializationMode", {Mode::Instantiated});
-    if (!std::isfinite(startTime)) throw FmiError("startTime must be finite");
-    if (toleranceDefined && !(tolerance > 0 && tolerance < 1))
-      throw FmiError("tolerance must be > 0 and < 1 (got " + std::to_string(tolerance) + ")");
-    if (stopTimeDefined && !(std::isfinite(stopTime) && stopTime >= startTime))
-      throw FmiError("stopTime must be finite and >= startTime (got " + std::to_string(stopTime) + ")");
+    checkExperiment(toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime);
     inst.component->setStartTime(startTime);
     inst.toleranceDefined = toleranceDefined;
     inst.tolerance = tolerance;
@@ -494,19 +483,7 @@ fmi3Status fmi3GetDirectionalDerivative(fmi3Instance c, const fmi3ValueReference
     if (nSensitivity != nUnknowns)
       throw FmiError("nSensitivity = " + std::to_string(nSensitivity) + " differs from nUnknowns = " + std::to_string(nUnknowns));
     std::vector<const Variable*> unknowns, knowns;
-    for (size_t i = 0; i < nUnknowns; ++i) {
-      const Variable& v = variableAt(*inst.component, unknownRefs[i]);
-      if (v.binding != Binding::Derivative && v.binding != Binding::Output && v.binding != Binding::State)
-        throw FmiError("unknown " + v.name + " (" + v.causality + ") is neither a state derivative nor an output");
-      unknowns.push_back(&v);
-    }
-    for (size_t j = 0; j < nKnowns; ++j) {
-      const Variable& v = variableAt(*inst.component, knownRefs[j]);
-      if (v.binding != Binding::State && v.binding != Binding::Input)
-        throw FmiError("known " + v.name + " (" + v.causality + ") is neither a state nor an input");
-      if (!std::isfinite(seed[j])) throw FmiError("the seed of " + v.name + " is not finite");
-      knowns.push_back(&v);
-    }
+    directionalVariables(*inst.component, unknownRefs, nUnknowns, knownRefs, nKnowns, seed, unknowns, knowns);
     inst.component->directionalDerivative(unknowns, knowns, seed, sensitivity);
     return fmi3OK;
   });
@@ -621,9 +598,7 @@ fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance c, fmi3Float64 nominal
     requireModelExchange(inst, "fmi3GetNominalsOfContinuousStates");
     requireStateCount(*inst.component, "nominals", nx);
     requireArray(nominals, "nominals", nx, "nContinuousStates");
-    size_t i = 0;
-    for (const Variable& v : inst.component->variables())
-      if (v.binding == Binding::State) nominals[i++] = std::isfinite(v.nominal) ? v.nominal : 1.0;
+    stateNominals(*inst.component, nominals);
     return fmi3OK;
   });
 }
@@ -675,15 +650,8 @@ fmi3Status fmi3DoStep(fmi3Instance c, fmi3Float64 currentCommunicationPoint, fmi
     requirePointer(terminateSimulation, "terminateSimulation");
     requirePointer(earlyReturn, "earlyReturn");
     requirePointer(lastSuccessfulTime, "lastSuccessfulTime");
-    const double t = cs.time(), h = communicationStepSize, tolerance = 1e-9 * std::max(1.0, std::abs(t));
-    if (!(std::isfinite(h) && h > 0))
-      throw FmiError("communicationStepSize must be > 0 and finite (got " + std::to_string(h) + ")");
-    if (!(std::abs(currentCommunicationPoint - t) <= tolerance))
-      throw FmiError("currentCommunicationPoint " + std::to_string(currentCommunicationPoint) +
-                     " s is not the instance's time " + std::to_string(t) + " s");
-    if (t + h > inst.stopTime + tolerance)
-      throw FmiError("the step to " + std::to_string(t + h) + " s passes the stop time " + std::to_string(inst.stopTime) +
-                     " s of fmi3EnterInitializationMode");
+    const double t = cs.time(), h = communicationStepSize;
+    checkStep(t, currentCommunicationPoint, h, inst.stopTime);
     *eventHandlingNeeded = false;
     *terminateSimulation = false;
     *earlyReturn = false;

@@ -4,11 +4,14 @@
 // FmiError; the entry point logs it with its own name and answers Error.
 #pragma once
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <iterator>
+#include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "component.hpp"
 #include "fmu_state.hpp"
@@ -60,6 +63,22 @@ inline std::string resourceDirectory(const char* location) {
   return out;
 }
 
+// The component of the resources at `location`, refused unless `token` (the importer's fmuGUID or
+// instantiationToken, named `tokenArgument`) is its modelToken(), which `ownToken` receives.
+inline std::unique_ptr<Component> identifiedComponent(const char* location, const char* locationArgument,
+                                                      const char* token, const char* tokenArgument,
+                                                      std::string& ownToken) {
+  requirePointer(location, locationArgument);
+  requirePointer(token, tokenArgument);
+  const std::string resources = resourceDirectory(location);
+  std::unique_ptr<Component> component = makeComponent(resources);
+  ownToken = modelToken(resources, *component);
+  if (ownToken != token)
+    throw FmiError(std::string(tokenArgument) + " " + token + " is not this FMU's (" + ownToken +
+                   " in its modelDescription.xml)");
+  return component;
+}
+
 inline const Variable& variableAt(const Component& component, std::uint64_t vr) {
   const auto& all = component.variables();
   if (vr >= all.size())
@@ -71,6 +90,57 @@ inline const Variable& variableAt(const Component& component, std::uint64_t vr) 
 inline void requireStateCount(const Component& component, const char* what, std::size_t n) {
   const auto expected = static_cast<std::size_t>(component.stateCount());
   if (n != expected) throw FmiError("expected " + std::to_string(expected) + " " + what + " (got " + std::to_string(n) + ")");
+}
+
+// The experiment's settings (fmi2SetupExperiment, fmi3EnterInitializationMode).
+inline void checkExperiment(bool toleranceDefined, double tolerance, double startTime, bool stopTimeDefined,
+                            double stopTime) {
+  if (!std::isfinite(startTime)) throw FmiError("startTime must be finite");
+  if (toleranceDefined && !(tolerance > 0 && tolerance < 1))
+    throw FmiError("tolerance must be > 0 and < 1 (got " + std::to_string(tolerance) + ")");
+  if (stopTimeDefined && !(std::isfinite(stopTime) && stopTime >= startTime))
+    throw FmiError("stopTime must be finite and >= startTime (got " + std::to_string(stopTime) + ")");
+}
+
+// A Co-Simulation step from the instance's time t by h, within the experiment's stop time.
+inline void checkStep(double t, double currentCommunicationPoint, double h, double stopTime) {
+  const double tolerance = 1e-9 * std::max(1.0, std::abs(t));
+  if (!(std::isfinite(h) && h > 0))
+    throw FmiError("communicationStepSize must be > 0 and finite (got " + std::to_string(h) + ")");
+  if (!(std::abs(currentCommunicationPoint - t) <= tolerance))
+    throw FmiError("currentCommunicationPoint " + std::to_string(currentCommunicationPoint) +
+                   " s is not the instance's time " + std::to_string(t) + " s");
+  if (t + h > stopTime + tolerance)
+    throw FmiError("the step to " + std::to_string(t + h) + " s passes the stop time " + std::to_string(stopTime) +
+                   " s of the experiment");
+}
+
+// The variables of a directional derivative: unknowns are derivatives, outputs or states, knowns
+// states or inputs with finite seeds.
+template <class ValueReference>
+void directionalVariables(const Component& component, const ValueReference unknownRefs[], std::size_t nUnknowns,
+                          const ValueReference knownRefs[], std::size_t nKnowns, const double seed[],
+                          std::vector<const Variable*>& unknowns, std::vector<const Variable*>& knowns) {
+  for (std::size_t i = 0; i < nUnknowns; ++i) {
+    const Variable& v = variableAt(component, unknownRefs[i]);
+    if (v.binding != Binding::Derivative && v.binding != Binding::Output && v.binding != Binding::State)
+      throw FmiError("unknown " + v.name + " (" + v.causality + ") is neither a state derivative nor an output");
+    unknowns.push_back(&v);
+  }
+  for (std::size_t j = 0; j < nKnowns; ++j) {
+    const Variable& v = variableAt(component, knownRefs[j]);
+    if (v.binding != Binding::State && v.binding != Binding::Input)
+      throw FmiError("known " + v.name + " (" + v.causality + ") is neither a state nor an input");
+    if (!std::isfinite(seed[j])) throw FmiError("the seed of " + v.name + " is not finite");
+    knowns.push_back(&v);
+  }
+}
+
+// The continuous states' nominal values (1 where the table has none).
+inline void stateNominals(const Component& component, double nominals[]) {
+  std::size_t i = 0;
+  for (const Variable& v : component.variables())
+    if (v.binding == Binding::State) nominals[i++] = std::isfinite(v.nominal) ? v.nominal : 1.0;
 }
 
 // An FMU state an importer hands in: one of this FMU's (fmu_state.hpp), else FmiError saying why.
