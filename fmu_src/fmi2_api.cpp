@@ -228,6 +228,12 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
 fmi2Status fmi2Terminate(fmi2Component c) {
   return guarded(c, "fmi2Terminate", [&](Instance& inst) {
     requireMode(inst, "fmi2Terminate", {Mode::Event, Mode::ContinuousTime, Mode::StepComplete, Mode::StepFailed});
+    if (inst.cosimulation) {
+      const CoSimulation::Counters n = inst.cosimulation->counters();
+      inst.log(fmi2OK, "logAll", "Co-Simulation counters: " + std::to_string(n.steps) + " internal steps, " +
+                                     std::to_string(n.rhs) + " right-hand sides, " + std::to_string(n.jacobians) +
+                                     " Jacobians (" + inst.cosimulation->solverName() + ")");
+    }
     inst.mode = Mode::Terminated;
     return fmi2OK;
   });
@@ -260,8 +266,14 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
                 {Mode::Instantiated, Mode::Initialization, Mode::Event, Mode::ContinuousTime, Mode::StepComplete});
     requireArray(vr, "vr", nvr, "nvr");
     requireArray(value, "value", nvr, "nvr");
-    for (size_t i = 0; i < nvr; ++i) setValue(inst, variableAt(inst, vr[i]), value[i]);
-    if (inst.mode == Mode::StepComplete) configureSolver(inst);  // parameters may have changed: restart the solver
+    bool parameterSet = false;
+    for (size_t i = 0; i < nvr; ++i) {
+      const Variable& v = variableAt(inst, vr[i]);
+      setValue(inst, v, value[i]);
+      parameterSet = parameterSet || v.binding == Binding::Parameter || v.binding == Binding::Solver;
+    }
+    // A parameter changes the model or the solver: restart it (an input change the driver sees itself).
+    if (inst.mode == Mode::StepComplete && parameterSet) configureSolver(inst);
     return fmi2OK;
   });
 }
@@ -309,7 +321,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state) {
       throw FmiError(std::string("FMUstate is refused: ") + e.what());
     }
     inst.mode = static_cast<Mode>(s.mode);
-    if (inst.cosimulation) inst.cosimulation->invalidate();
+    if (inst.cosimulation) configureSolver(inst);  // the snapshot's solver settings; the solver restarts
     return fmi2OK;
   });
 }
@@ -513,7 +525,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     const double t = cs.time(), h = communicationStepSize;
     checkStep(t, currentCommunicationPoint, h, inst.stopTime);
     try {
-      cs.doStep(h);
+      cs.doStep(currentCommunicationPoint + h - t);  // lands on the master's communication point
     } catch (const StepFailed& e) {
       inst.mode = Mode::StepFailed;
       inst.log(fmi2Discard, "logStatusError", "fmi2DoStep from t = " + std::to_string(t) + " s by " + std::to_string(h) +

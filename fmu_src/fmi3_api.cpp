@@ -302,8 +302,14 @@ fmi3Status fmi3SetFloat64(fmi3Instance c, const fmi3ValueReference vr[], size_t 
     if (nValues != nvr)
       throw FmiError("nValues = " + std::to_string(nValues) + " differs from nValueReferences = " + std::to_string(nvr) +
                      " (every variable is a scalar)");
-    for (size_t i = 0; i < nvr; ++i) setValue(inst, variableAt(*inst.component, vr[i]), values[i]);
-    if (inst.mode == Mode::Step) configureSolver(inst);  // parameters or inputs may have changed: restart the solver
+    bool parameterSet = false;
+    for (size_t i = 0; i < nvr; ++i) {
+      const Variable& v = variableAt(*inst.component, vr[i]);
+      setValue(inst, v, values[i]);
+      parameterSet = parameterSet || v.binding == Binding::Parameter || v.binding == Binding::Solver;
+    }
+    // A parameter changes the model or the solver: restart it (an input change the driver sees itself).
+    if (inst.mode == Mode::Step && parameterSet) configureSolver(inst);
     return fmi3OK;
   });
 }
@@ -415,7 +421,7 @@ fmi3Status fmi3SetFMUState(fmi3Instance c, fmi3FMUState state) {
       throw FmiError(std::string("FMUState is refused: ") + e.what());
     }
     inst.mode = static_cast<Mode>(s.mode);
-    if (inst.cosimulation) inst.cosimulation->invalidate();
+    if (inst.cosimulation) configureSolver(inst);  // the snapshot's solver settings; the solver restarts
     return fmi3OK;
   });
 }
@@ -656,7 +662,7 @@ fmi3Status fmi3DoStep(fmi3Instance c, fmi3Float64 currentCommunicationPoint, fmi
     *terminateSimulation = false;
     *earlyReturn = false;
     try {
-      cs.doStep(h);
+      cs.doStep(currentCommunicationPoint + h - t);  // lands on the master's communication point
     } catch (const StepFailed& e) {
       *lastSuccessfulTime = cs.time();
       inst.log(fmi3Discard, "logStatusError", "fmi3DoStep from t = " + std::to_string(t) + " s by " + std::to_string(h) +
