@@ -8,14 +8,22 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+# AddressSanitizer + UndefinedBehaviorSanitizer on everything (tests/test_sanitizers.py,
+# ./build.sh sanitize), at -O1 with line tables: quick enough to build and to run.
+option(ORBIFLEX_SANITIZE "build with -fsanitize=address,undefined" OFF)
+if(ORBIFLEX_SANITIZE)
+  add_compile_options(-O1 -g1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 # SUNDIALS CVODE for Co-Simulation, linked statically (Debian's libsundials-dev ships PIC .a files):
 # the FMU needs no SUNDIALS at run time.
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode)
 
-# FMI 2.0 headers as shipped by fmpy (passed in by build.sh).
-set(FMI2_HEADERS "" CACHE PATH "directory holding fmi2Functions.h")
+# FMI 2.0 and 3.0 headers as shipped by fmpy (passed in by build.sh).
+set(FMI2_HEADERS "" CACHE PATH "directory holding fmi2Functions.h and fmi3Functions.h")
 
 add_library(orbiflex_model STATIC
   model/orbit.cpp model/modes.cpp model/spacecraft.cpp model/body.cpp
@@ -29,7 +37,7 @@ target_compile_options(orbiflex_model PRIVATE -Wall -Wextra)
 # The FMU components: the spacecraft (plant) and the controllers (../controllers).
 set(CONTROLLERS ${CMAKE_CURRENT_SOURCE_DIR}/../controllers)
 add_library(orbiflex_components STATIC
-  component.cpp plant.cpp
+  component.cpp plant.cpp fmu_state.cpp
   ${CONTROLLERS}/controller.cpp ${CONTROLLERS}/feedback_linearization.cpp ${CONTROLLERS}/pd_attitude.cpp
   ${CONTROLLERS}/controller_factory.cpp)
 target_include_directories(orbiflex_components PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CONTROLLERS})
@@ -43,7 +51,7 @@ target_compile_options(orbiflex_cosimulation PRIVATE -Wall -Wextra)
 
 # One generic shared library for every FMU: it reads resources/spacecraft.json,
 # or resources/controller.json for a controller.
-add_library(orbiflex_fmu SHARED fmi2_api.cpp)
+add_library(orbiflex_fmu SHARED fmi2_api.cpp fmi3_api.cpp)
 target_include_directories(orbiflex_fmu PRIVATE ${FMI2_HEADERS})
 target_link_libraries(orbiflex_fmu PRIVATE orbiflex_cosimulation)
 target_compile_options(orbiflex_fmu PRIVATE -Wall -Wextra)

@@ -1,9 +1,12 @@
 // FMI 2.0 Model Exchange and Co-Simulation entry points: the state machines,
 // value references, logging and error handling, for any Component
 // (component.hpp): the spacecraft and the controllers alike. Co-Simulation
-// steps are integrated by the step driver (cosimulation.hpp). Only this file sees an fmi2* type;
-// the physics lives in model/ and controllers/. Every entry point catches
-// every exception and reports it as fmi2Error through the logger (DESIGN §2).
+// steps are integrated by the step driver (cosimulation.hpp). Only this file
+// sees an fmi2* type; the physics lives in model/ and controllers/, the FMU
+// state's format in fmu_state.hpp. Every entry point checks its pointers and
+// sizes, catches every exception and reports it as fmi2Error through the
+// logger, naming the function and the argument (DESIGN §2).
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -15,6 +18,8 @@
 #include "component.hpp"
 #include "cosimulation.hpp"
 #include "fmi2Functions.h"
+#include "fmi_common.hpp"
+#include "fmu_state.hpp"
 
 namespace {
 
@@ -22,6 +27,7 @@ using namespace orbiflex;
 
 // Event and ContinuousTime are Model Exchange's, StepComplete and StepFailed Co-Simulation's.
 enum class Mode { Instantiated, Initialization, Event, ContinuousTime, StepComplete, StepFailed, Terminated, Error };
+constexpr auto kModeCount = static_cast<std::uint32_t>(Mode::Error) + 1;
 
 const char* modeName(Mode m) {
   switch (m) {
@@ -40,8 +46,10 @@ struct Instance {
   std::string name;
   fmi2CallbackFunctions callbacks{};
   bool loggingOn = false;
+  std::vector<std::string> categories;  // fmi2SetDebugLogging's; empty: all
   Mode mode = Mode::Instantiated;
   std::unique_ptr<Component> component;
+  std::string token;  // modelToken(): the GUID
   std::unique_ptr<CoSimulation> cosimulation;  // for fmi2CoSimulation only
   // fmi2SetupExperiment's tolerance and stop time (+inf when not defined)
   bool toleranceDefined = false;
@@ -51,41 +59,14 @@ struct Instance {
   // does not expand printf formats (a plain ctypes callback) still receives the whole text.
   void log(fmi2Status status, const char* category, const std::string& message) const {
     if (!callbacks.logger || !(loggingOn || status >= fmi2Warning)) return;
+    if (status < fmi2Warning && !categories.empty() &&
+        std::find(categories.begin(), categories.end(), category) == categories.end())
+      return;
     std::string format;
     for (char ch : message) format += ch == '%' ? std::string("%%") : std::string(1, ch);
     callbacks.logger(callbacks.componentEnvironment, name.c_str(), status, category, format.c_str());
   }
 };
-
-struct Snapshot {
-  Mode mode;
-  std::vector<double> state;  // Component::save()
-};
-
-struct FmiError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-std::string resourcePath(const char* location) {
-  std::string s = location ? location : "";
-  if (s.rfind("file://", 0) == 0) {
-    s = s.substr(7);
-    if (s.rfind("localhost/", 0) == 0) s = s.substr(9);
-  } else if (s.rfind("file:", 0) == 0) {
-    s = s.substr(5);
-  }
-  std::string out;  // percent-decoding
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size()) {
-      out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-      i += 2;
-    } else {
-      out += s[i];
-    }
-  }
-  if (!out.empty() && out.back() != '/') out += '/';
-  return out;
-}
 
 void requireMode(const Instance& c, const std::string& function, std::initializer_list<Mode> allowed) {
   for (Mode m : allowed)
@@ -93,17 +74,11 @@ void requireMode(const Instance& c, const std::string& function, std::initialize
   throw FmiError(function + " is not allowed in " + modeName(c.mode));
 }
 
-const Variable& variableAt(const Instance& c, fmi2ValueReference vr) {
-  const auto& all = c.component->variables();
-  if (vr >= all.size()) throw FmiError("value reference " + std::to_string(vr) + " does not exist (the model has " +
-                                       std::to_string(all.size()) + " variables)");
-  return all[vr];
-}
+const Variable& variableAt(const Instance& c, fmi2ValueReference vr) { return variableAt(*c.component, vr); }
 
 // fmi2SetReal of one variable: states before initialization ends, tunable
 // parameters outside continuous-time mode, inputs always.
 void setValue(Instance& c, const Variable& v, double value) {
-  if (!std::isfinite(value)) throw FmiError("fmi2SetReal: " + v.name + " must be finite (got " + std::to_string(value) + ")");
   const std::string function = "fmi2SetReal(" + v.name + ")";
   if (v.binding == Binding::State) requireMode(c, function, {Mode::Instantiated, Mode::Initialization});
   else if (v.binding == Binding::Parameter || v.binding == Binding::Solver)
@@ -112,11 +87,11 @@ void setValue(Instance& c, const Variable& v, double value) {
   c.component->set(v, value);
 }
 
-void requireCount(const Instance& c, const char* what, size_t n) {
-  const auto expected = static_cast<size_t>(c.component->stateCount());
-  if (n != expected)
-    throw FmiError("expected " + std::to_string(expected) + " " + what + " (got " + std::to_string(n) + ")");
+FmuState& stateOf(const Instance& c, fmi2FMUstate state, const char* argument) {
+  return importedState(state, c.token, *c.component, kModeCount, argument);
 }
+
+void requireCount(const Instance& c, const char* what, size_t n) { requireStateCount(*c.component, what, n); }
 
 CoSimulation& cosimulation(const Instance& c, const std::string& function) {
   if (!c.cosimulation) throw FmiError(function + " is a Co-Simulation function (the instance is Model Exchange)");
@@ -129,11 +104,14 @@ void configureSolver(Instance& c) {
   c.cosimulation->configure(c.toleranceDefined ? c.tolerance : settings.tolerance, settings.maxStep);
 }
 
-// Whether a snapshot's mode belongs to this instance's interface.
-bool modeFits(const Instance& c, Mode m) {
+// A snapshot's mode must belong to this instance's interface (Model Exchange or Co-Simulation).
+void requireModeFits(const Instance& c, const FmuState& s, const char* argument) {
+  const auto m = static_cast<Mode>(s.mode);
   const bool meOnly = m == Mode::Event || m == Mode::ContinuousTime;
   const bool csOnly = m == Mode::StepComplete || m == Mode::StepFailed;
-  return c.cosimulation ? !meOnly : !csOnly;
+  if (c.cosimulation ? meOnly : csOnly)
+    throw FmiError(std::string(argument) + " is refused: it was taken in " + modeName(m) +
+                   ", which this instance's interface does not have");
 }
 
 // Runs body, turning any exception into fmi2Error with a logged message.
@@ -142,7 +120,12 @@ fmi2Status guarded(fmi2Component comp, const char* function, F&& body) {
   if (!comp) return fmi2Error;
   auto* c = static_cast<Instance*>(comp);
   try {
-    return body(*c);
+    fmi2Status status = body(*c);
+    if (const std::string warning = c->component ? c->component->takeWarning() : ""; !warning.empty()) {
+      c->log(fmi2Warning, "logStatusWarning", std::string(function) + ": " + warning);
+      status = std::max(status, fmi2Warning);
+    }
+    return status;
   } catch (const std::exception& e) {
     c->log(fmi2Error, "logStatusError", std::string(function) + ": " + e.what());
   } catch (...) {
@@ -166,15 +149,24 @@ extern "C" {
 const char* fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
 const char* fmi2GetVersion(void) { return fmi2Version; }
 
-fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t, const fmi2String[]) {
+fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories, const fmi2String categories[]) {
   return guarded(c, "fmi2SetDebugLogging", [&](Instance& inst) {
+    requireArray(categories, "categories", nCategories, "nCategories");
+    std::vector<std::string> chosen;
+    for (size_t i = 0; i < nCategories; ++i) {
+      requirePointer(categories[i], "categories[i]");
+      requireLogCategory(categories[i]);
+      chosen.emplace_back(categories[i]);
+    }
     inst.loggingOn = loggingOn;
+    inst.categories = chosen;
     return fmi2OK;
   });
 }
 
-fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String, fmi2String fmuResourceLocation,
-                              const fmi2CallbackFunctions* functions, fmi2Boolean, fmi2Boolean loggingOn) {
+fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                              fmi2String fmuResourceLocation, const fmi2CallbackFunctions* functions, fmi2Boolean,
+                              fmi2Boolean loggingOn) {
   auto inst = std::make_unique<Instance>();
   inst->name = instanceName ? instanceName : "orbiflex";
   if (functions) inst->callbacks = *functions;
@@ -182,7 +174,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
   try {
     if (fmuType != fmi2ModelExchange && fmuType != fmi2CoSimulation)
       throw FmiError("fmuType must be fmi2ModelExchange or fmi2CoSimulation (got " + std::to_string(fmuType) + ")");
-    inst->component = makeComponent(resourcePath(fmuResourceLocation));
+    inst->component = identifiedComponent(fmuResourceLocation, "fmuResourceLocation", fmuGUID, "fmuGUID", inst->token);
     if (fmuType == fmi2CoSimulation) inst->cosimulation = std::make_unique<CoSimulation>(*inst->component);
     inst->log(fmi2OK, "logAll", "instantiated " + inst->component->info().name + " with " +
                                     std::to_string(inst->component->stateCount()) + " continuous states");
@@ -201,11 +193,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
                                fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
   return guarded(c, "fmi2SetupExperiment", [&](Instance& inst) {
     requireMode(inst, "fmi2SetupExperiment", {Mode::Instantiated});
-    if (!std::isfinite(startTime)) throw FmiError("startTime must be finite");
-    if (toleranceDefined && !(tolerance > 0 && tolerance < 1))
-      throw FmiError("tolerance must be > 0 and < 1 (got " + std::to_string(tolerance) + ")");
-    if (stopTimeDefined && !(std::isfinite(stopTime) && stopTime >= startTime))
-      throw FmiError("stopTime must be finite and >= startTime (got " + std::to_string(stopTime) + ")");
+    checkExperiment(toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime);
     inst.component->setStartTime(startTime);
     inst.toleranceDefined = toleranceDefined;
     inst.tolerance = tolerance;
@@ -265,6 +253,8 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
   return guarded(c, "fmi2GetReal", [&](Instance& inst) {
     requireMode(inst, "fmi2GetReal", {Mode::Instantiated, Mode::Initialization, Mode::Event, Mode::ContinuousTime,
                                       Mode::StepComplete, Mode::StepFailed, Mode::Terminated});
+    requireArray(vr, "vr", nvr, "nvr");
+    requireArray(value, "value", nvr, "nvr");
     for (size_t i = 0; i < nvr; ++i) value[i] = inst.component->get(variableAt(inst, vr[i]));
     return fmi2OK;
   });
@@ -274,6 +264,8 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
   return guarded(c, "fmi2SetReal", [&](Instance& inst) {
     requireMode(inst, "fmi2SetReal",
                 {Mode::Instantiated, Mode::Initialization, Mode::Event, Mode::ContinuousTime, Mode::StepComplete});
+    requireArray(vr, "vr", nvr, "nvr");
+    requireArray(value, "value", nvr, "nvr");
     bool parameterSet = false;
     for (size_t i = 0; i < nvr; ++i) {
       const Variable& v = variableAt(inst, vr[i]);
@@ -307,82 +299,80 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference[], size_t nvr
 
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate* state) {
   return guarded(c, "fmi2GetFMUstate", [&](Instance& inst) {
-    if (!state) throw FmiError("the FMU state pointer is null");
-    auto* s = *state ? static_cast<Snapshot*>(*state) : new Snapshot;
-    *s = Snapshot{inst.mode, inst.component->save()};
-    *state = s;
+    requirePointer(state, "FMUstate");
+    FmuState snapshot = captureState(*inst.component, inst.token, static_cast<std::uint32_t>(inst.mode));
+    if (*state) stateOf(inst, *state, "*FMUstate") = std::move(snapshot);  // reuse the importer's earlier state
+    else *state = new FmuState(std::move(snapshot));
     // The solver restarts here, as it will after a restore: both continuations are the same to the last bit.
     if (inst.cosimulation) inst.cosimulation->invalidate();
     return fmi2OK;
   });
 }
 
+// Refused whole (the instance unchanged) unless the state is this FMU's and every value in it
+// passes the checks fmi2SetReal makes (Component::restore).
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state) {
   return guarded(c, "fmi2SetFMUstate", [&](Instance& inst) {
-    if (!state) throw FmiError("the FMU state is null");
-    const auto* s = static_cast<Snapshot*>(state);
-    if (!modeFits(inst, s->mode))
-      throw FmiError(std::string("the FMU state was taken in ") + modeName(s->mode) + ", which this instance's interface does not have");
-    inst.component->restore(s->state);
-    inst.mode = s->mode;
+    const FmuState& s = stateOf(inst, state, "FMUstate");
+    requireModeFits(inst, s, "FMUstate");
+    try {
+      inst.component->restore(s.values);
+    } catch (const std::invalid_argument& e) {
+      throw FmiError(std::string("FMUstate is refused: ") + e.what());
+    }
+    inst.mode = static_cast<Mode>(s.mode);
     if (inst.cosimulation) configureSolver(inst);  // the snapshot's solver settings; the solver restarts
     return fmi2OK;
   });
 }
 
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate* state) {
-  return guarded(c, "fmi2FreeFMUstate", [&](Instance&) {
-    if (state) {
-      delete static_cast<Snapshot*>(*state);
+  return guarded(c, "fmi2FreeFMUstate", [&](Instance& inst) {
+    if (state && *state) {
+      delete &stateOf(inst, *state, "*FMUstate");
       *state = nullptr;
     }
     return fmi2OK;
   });
 }
 
-// Serialized layout: doubles [mode, n, the component's n numbers].
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_t* size) {
-  return guarded(c, "fmi2SerializedFMUstateSize", [&](Instance&) {
-    if (!state) throw FmiError("the FMU state is null");
-    *size = sizeof(double) * (2 + static_cast<Snapshot*>(state)->state.size());
+  return guarded(c, "fmi2SerializedFMUstateSize", [&](Instance& inst) {
+    const FmuState& s = stateOf(inst, state, "FMUstate");
+    requirePointer(size, "size");
+    *size = serializeState(s).size();
     return fmi2OK;
   });
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state, fmi2Byte bytes[], size_t size) {
-  return guarded(c, "fmi2SerializeFMUstate", [&](Instance&) {
-    if (!state) throw FmiError("the FMU state is null");
-    const auto* s = static_cast<Snapshot*>(state);
-    std::vector<double> v{static_cast<double>(s->mode), static_cast<double>(s->state.size())};
-    v.insert(v.end(), s->state.begin(), s->state.end());
-    const size_t needed = sizeof(double) * v.size();
-    if (size < needed) throw FmiError("buffer of " + std::to_string(size) + " bytes is too small (need " + std::to_string(needed) + ")");
-    std::memcpy(bytes, v.data(), needed);
+  return guarded(c, "fmi2SerializeFMUstate", [&](Instance& inst) {
+    const std::vector<unsigned char> data = serializeState(stateOf(inst, state, "FMUstate"));
+    requirePointer(bytes, "serializedState");
+    if (size < data.size())
+      throw FmiError("argument size = " + std::to_string(size) + " is too small (the state needs " +
+                     std::to_string(data.size()) + " bytes)");
+    std::memcpy(bytes, data.data(), data.size());
     return fmi2OK;
   });
 }
 
+// The bytes are checked (format, checksum, this FMU's token and structure) here; the values when
+// the state is restored.
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size_t size, fmi2FMUstate* state) {
   return guarded(c, "fmi2DeSerializeFMUstate", [&](Instance& inst) {
-    if (!state) throw FmiError("the FMU state pointer is null");
-    const size_t count = size / sizeof(double);
-    if (count < 2) throw FmiError("serialized FMU state is truncated");
-    std::vector<double> v(count);
-    std::memcpy(v.data(), bytes, count * sizeof(double));
-    const bool modeValid = v[0] == std::floor(v[0]) && v[0] >= 0 && v[0] <= static_cast<double>(Mode::Terminated) &&
-                           modeFits(inst, static_cast<Mode>(static_cast<int>(v[0])));
-    if (!modeValid || !(v[1] >= 0 && v[1] == std::floor(v[1]) && v[1] <= static_cast<double>(count - 2)))
-      throw FmiError("serialized FMU state is malformed or truncated");
-    const auto n = static_cast<size_t>(v[1]);
-    for (size_t i = 2; i < 2 + n; ++i)
-      if (std::isnan(v[i])) throw FmiError("serialized FMU state holds a NaN");  // +inf: no next event
-    auto s = std::make_unique<Snapshot>();
-    s->mode = static_cast<Mode>(static_cast<int>(v[0]));
-    s->state.assign(v.begin() + 2, v.begin() + 2 + n);
-    const std::vector<double> current = inst.component->save();
-    if (s->state.size() != current.size()) throw FmiError("serialized FMU state belongs to another model");
-    if (*state) delete static_cast<Snapshot*>(*state);
-    *state = s.release();
+    requirePointer(bytes, "serializedState");
+    requirePointer(state, "FMUstate");
+    FmuState s;
+    try {
+      s = deserializeState(reinterpret_cast<const unsigned char*>(bytes), size);
+      checkState(s, inst.token, *inst.component, kModeCount);
+    } catch (const std::invalid_argument& e) {
+      throw FmiError(std::string("serializedState is refused: ") + e.what());
+    }
+    requireModeFits(inst, s, "serializedState");
+    if (*state) stateOf(inst, *state, "*FMUstate") = std::move(s);
+    else *state = new FmuState(std::move(s));
     return fmi2OK;
   });
 }
@@ -393,20 +383,12 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
   return guarded(c, "fmi2GetDirectionalDerivative", [&](Instance& inst) {
     requireMode(inst, "fmi2GetDirectionalDerivative", {Mode::Initialization, Mode::Event, Mode::ContinuousTime,
                                                        Mode::StepComplete, Mode::StepFailed, Mode::Terminated});
+    requireArray(vUnknown, "vUnknown_ref", nUnknown, "nUnknown");
+    requireArray(vKnown, "vKnown_ref", nKnown, "nKnown");
+    requireArray(dvKnown, "dvKnown", nKnown, "nKnown");
+    requireArray(dvUnknown, "dvUnknown", nUnknown, "nUnknown");
     std::vector<const Variable*> unknowns, knowns;
-    for (size_t i = 0; i < nUnknown; ++i) {
-      const Variable& v = variableAt(inst, vUnknown[i]);
-      if (v.binding != Binding::Derivative && v.binding != Binding::Output && v.binding != Binding::State)
-        throw FmiError("unknown " + v.name + " (" + v.causality + ") is neither a state derivative nor an output");
-      unknowns.push_back(&v);
-    }
-    for (size_t j = 0; j < nKnown; ++j) {
-      const Variable& v = variableAt(inst, vKnown[j]);
-      if (v.binding != Binding::State && v.binding != Binding::Input)
-        throw FmiError("known " + v.name + " (" + v.causality + ") is neither a state nor an input");
-      if (!std::isfinite(dvKnown[j])) throw FmiError("the seed of " + v.name + " is not finite");
-      knowns.push_back(&v);
-    }
+    directionalVariables(*inst.component, vUnknown, nUnknown, vKnown, nKnown, dvKnown, unknowns, knowns);
     inst.component->directionalDerivative(unknowns, knowns, dvKnown, dvUnknown);
     return fmi2OK;
   });
@@ -423,7 +405,7 @@ fmi2Status fmi2EnterEventMode(fmi2Component c) {
 fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo* info) {
   return guarded(c, "fmi2NewDiscreteStates", [&](Instance& inst) {
     requireMode(inst, "fmi2NewDiscreteStates", {Mode::Event});
-    if (!info) throw FmiError("the event info pointer is null");
+    requirePointer(info, "fmi2eventInfo");
     const EventUpdate update = inst.component->newDiscreteStates();
     info->newDiscreteStatesNeeded = fmi2False;
     info->terminateSimulation = fmi2False;
@@ -447,6 +429,8 @@ fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean, fmi2Boolean
                                        fmi2Boolean* terminateSimulation) {
   return guarded(c, "fmi2CompletedIntegratorStep", [&](Instance& inst) {
     requireMode(inst, "fmi2CompletedIntegratorStep", {Mode::ContinuousTime});
+    requirePointer(enterEventMode, "enterEventMode");
+    requirePointer(terminateSimulation, "terminateSimulation");
     *enterEventMode = fmi2False;
     *terminateSimulation = fmi2False;
     return fmi2OK;
@@ -466,6 +450,7 @@ fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t n
   return guarded(c, "fmi2SetContinuousStates", [&](Instance& inst) {
     requireMode(inst, "fmi2SetContinuousStates", {Mode::ContinuousTime});
     requireCount(inst, "states", nx);
+    requireArray(x, "x", nx, "nx");
     for (size_t i = 0; i < nx; ++i)
       if (!std::isfinite(x[i])) throw FmiError("state " + std::to_string(i) + " is not finite");
     inst.component->setStates(x);
@@ -477,6 +462,7 @@ fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx
   return guarded(c, "fmi2GetDerivatives", [&](Instance& inst) {
     requireMode(inst, "fmi2GetDerivatives", {Mode::Initialization, Mode::Event, Mode::ContinuousTime, Mode::Terminated});
     requireCount(inst, "derivatives", nx);
+    requireArray(derivatives, "derivatives", nx, "nx");
     inst.component->getDerivatives(derivatives);
     return fmi2OK;
   });
@@ -492,6 +478,7 @@ fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real[], size_t ni) {
 fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
   return guarded(c, "fmi2GetContinuousStates", [&](Instance& inst) {
     requireCount(inst, "states", nx);
+    requireArray(x, "x", nx, "nx");
     inst.component->getStates(x);
     return fmi2OK;
   });
@@ -500,9 +487,8 @@ fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
 fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real nominals[], size_t nx) {
   return guarded(c, "fmi2GetNominalsOfContinuousStates", [&](Instance& inst) {
     requireCount(inst, "nominals", nx);
-    size_t i = 0;
-    for (const Variable& v : inst.component->variables())
-      if (v.binding == Binding::State) nominals[i++] = std::isfinite(v.nominal) ? v.nominal : 1.0;
+    requireArray(nominals, "x_nominal", nx, "nx");
+    stateNominals(*inst.component, nominals);
     return fmi2OK;
   });
 }
@@ -536,14 +522,8 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
   return guarded(c, "fmi2DoStep", [&](Instance& inst) {
     CoSimulation& cs = cosimulation(inst, "fmi2DoStep");
     requireMode(inst, "fmi2DoStep", {Mode::StepComplete});
-    const double t = cs.time(), h = communicationStepSize, tolerance = 1e-9 * std::max(1.0, std::abs(t));
-    if (!(std::isfinite(h) && h > 0)) throw FmiError("communicationStepSize must be > 0 and finite (got " + std::to_string(h) + ")");
-    if (!(std::abs(currentCommunicationPoint - t) <= tolerance))
-      throw FmiError("currentCommunicationPoint " + std::to_string(currentCommunicationPoint) +
-                     " s is not the instance's time " + std::to_string(t) + " s");
-    if (t + h > inst.stopTime + tolerance)
-      throw FmiError("the step to " + std::to_string(t + h) + " s passes the stop time " + std::to_string(inst.stopTime) +
-                     " s of fmi2SetupExperiment");
+    const double t = cs.time(), h = communicationStepSize;
+    checkStep(t, currentCommunicationPoint, h, inst.stopTime);
     try {
       cs.doStep(currentCommunicationPoint + h - t);  // lands on the master's communication point
     } catch (const StepFailed& e) {
@@ -574,7 +554,7 @@ fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind kind, fmi2Rea
   return guarded(c, "fmi2GetRealStatus", [&](Instance& inst) {
     CoSimulation& cs = cosimulation(inst, "fmi2GetRealStatus");
     if (kind != fmi2LastSuccessfulTime) throw FmiError("the only Real status is fmi2LastSuccessfulTime (got kind " + std::to_string(kind) + ")");
-    if (!value) throw FmiError("the value pointer is null");
+    requirePointer(value, "value");
     *value = cs.time();
     return fmi2OK;
   });
@@ -591,7 +571,7 @@ fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind kind, fmi2
   return guarded(c, "fmi2GetBooleanStatus", [&](Instance& inst) {
     cosimulation(inst, "fmi2GetBooleanStatus");
     if (kind != fmi2Terminated) throw FmiError("the only Boolean status is fmi2Terminated (got kind " + std::to_string(kind) + ")");
-    if (!value) throw FmiError("the value pointer is null");
+    requirePointer(value, "value");
     *value = fmi2False;  // the model never asks to end the simulation
     return fmi2OK;
   });
