@@ -39,7 +39,12 @@ add_library(orbiflex_fmu SHARED fmi2_api.cpp)
 target_include_directories(orbiflex_fmu PRIVATE ${FMI2_HEADERS})
 target_link_libraries(orbiflex_fmu PRIVATE orbiflex_components)
 target_compile_options(orbiflex_fmu PRIVATE -Wall -Wextra)
-set_target_properties(orbiflex_fmu PROPERTIES PREFIX "" OUTPUT_NAME "orbiflex" CXX_VISIBILITY_PRESET hidden)
+# Portable: libstdc++ and libgcc linked in, no SONAME (every FMU renames the library after its
+# modelIdentifier) and only the fmi2*/fmi3* functions exported (fmi_exports.map).
+set_target_properties(orbiflex_fmu PROPERTIES PREFIX "" OUTPUT_NAME "orbiflex" CXX_VISIBILITY_PRESET hidden
+  NO_SONAME ON LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fmi_exports.map)
+target_link_options(orbiflex_fmu PRIVATE -static-libstdc++ -static-libgcc -Wl,--no-undefined
+  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/fmi_exports.map)
 
 add_executable(orbiflex-describe tools/describe.cpp)
 target_link_libraries(orbiflex-describe PRIVATE orbiflex_components)

@@ -79,8 +79,11 @@ def _unknowns(parent: ET.Element, tag: str, variables: list[dict], key: str) -> 
         ET.SubElement(group, "Unknown", index=str(v["vr"] + 1), dependencies=deps)
 
 
-def render(table: dict) -> str:
-    """Return the text of modelDescription.xml for a variable table."""
+def render(table: dict, *, model_identifier: str = "orbiflex") -> str:
+    """Return the text of modelDescription.xml for a variable table.
+
+    ``model_identifier`` names the FMU's binary (``binaries/<platform>/<model_identifier>.so``).
+    """
     variables = table["variables"]
     guid = "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, json.dumps(table, sort_keys=True))) + "}"
     root = ET.Element("fmiModelDescription", {
@@ -93,7 +96,7 @@ def render(table: dict) -> str:
         "numberOfEventIndicators": "0",
     })
     ET.SubElement(root, "ModelExchange", {
-        "modelIdentifier": "orbiflex",
+        "modelIdentifier": model_identifier,
         "canGetAndSetFMUstate": "true",
         "canSerializeFMUstate": "true",
         "providesDirectionalDerivative": "true" if table.get("provides_directional_derivative") else "false",

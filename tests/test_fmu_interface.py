@@ -27,7 +27,8 @@ def tree_fmu():
 def instantiate(fmu_path, tmp_path):
     md = read_model_description(str(fmu_path))
     unzip = extract(str(fmu_path), unzipdir=str(tmp_path / "unzip"))
-    fmu = FMU2Model(guid=md.guid, unzipDirectory=unzip, modelIdentifier="orbiflex", instanceName="t")
+    fmu = FMU2Model(guid=md.guid, unzipDirectory=unzip, modelIdentifier=md.modelExchange.modelIdentifier,
+                     instanceName="t")
     return md, fmu
 
 

@@ -68,6 +68,13 @@ def variable_table(resources: Path) -> dict:
     return json.loads(proc.stdout)
 
 
+def model_identifier(cfg: dict, controller: dict | None = None) -> str:
+    """The FMU's modelIdentifier, unique per spacecraft and controller type: ``orbiflex_<name>`` or
+    ``orbiflex_<name>_<controller type>`` (its binaries are named after it, so that FMUs of different
+    spacecraft load side by side in one process)."""
+    return f"orbiflex_{cfg['name']}" + (f"_{controller['type']}" if controller is not None else "")
+
+
 def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None = None, *,
               controller: dict | None = None) -> Path:
     """Build ``OUTPUT`` (default ``build/fmus/<name>.fmu``) from a YAML configuration.
@@ -98,15 +105,16 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
         write_normalized_json(cfg, resources / "spacecraft.json")
         if controller is not None:
             (resources / "controller.json").write_text(json.dumps(controller, indent=1))
+        identifier = model_identifier(cfg, controller)
         try:
-            xml = render(variable_table(resources))
+            xml = render(variable_table(resources), model_identifier=identifier)
         except BuildError as error:
             what = f"{config_path}" + (f" ({controller['type']} controller)" if controller is not None else "")
             raise BuildError(f"{what}: {error}") from None
         partial = output.with_suffix(".fmu.partial")
         with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
             z.writestr("modelDescription.xml", xml)
-            z.write(library, "binaries/linux64/orbiflex.so")
+            z.write(library, f"binaries/linux64/{identifier}.so")
             for resource in sorted(resources.iterdir()):
                 z.write(resource, "resources/" + resource.name)
             z.write(config_path, "resources/" + Path(config_path).name)
