@@ -8,7 +8,8 @@ cd "$(dirname "$0")"
 mode="${1:-all}"
 case "$mode" in all|fmus|test) ;; *) echo "usage: ./build.sh [fmus|test]" >&2; exit 2 ;; esac
 
-DEBIAN_PACKAGES=(g++ cmake make libeigen3-dev nlohmann-json3-dev python3-pip)
+DEBIAN_PACKAGES=(g++ cmake make libeigen3-dev nlohmann-json3-dev python3-pip
+                 g++-mingw-w64-x86-64-win32 gcc-mingw-w64-x86-64-win32 wine64)   # the Windows binary and its test
 
 install_dependencies() {
   local missing=()
@@ -21,6 +22,45 @@ install_dependencies() {
   fi
   echo "== installing the Python package orbiflex and its dependencies"
   python3 -m pip install -q --disable-pip-version-check -e ".[test]"
+}
+
+# CVODE's C sources (for sources/ and the Windows binary) from Debian's `sundials` source package, the
+# version of the installed libsundials-dev: only what CVODE needs with the serial vector, the dense linear
+# solver and the Newton and fixed-point solvers, into build/sundials laid out as in an FMU's sources/
+# (public headers as include/, the C files and private headers flat in sundials_src/), with our
+# sundials_config.h (fmu_src/sundials_config/; SUNDIALS generates it with CMake).
+fetch_sundials_source() {
+  local dest=build/sundials version
+  version="$(dpkg-query -W -f='${Version}' libsundials-dev)"
+  [ -f "$dest/.version" ] && [ "$(cat "$dest/.version")" = "$version" ] && return
+  echo "== fetching the sundials $version source package (CVODE for sources/ and win64)"
+  local sudo=""; [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  if ! grep -qs '^Types:.*deb-src' /etc/apt/sources.list.d/*.sources && ! grep -qs '^deb-src' /etc/apt/sources.list; then
+    for f in /etc/apt/sources.list.d/*.sources; do    # a deb-src twin of every deb entry
+      [ -f "$f" ] && sed 's/^Types: deb$/Types: deb-src/' "$f" | $sudo tee "${f%.sources}-src.sources" >/dev/null
+    done
+    [ -f /etc/apt/sources.list ] && grep '^deb ' /etc/apt/sources.list | sed 's/^deb /deb-src /' \
+      | $sudo tee /etc/apt/sources.list.d/deb-src.list >/dev/null
+    $sudo apt-get update -qq
+  fi
+  rm -rf build/sundials-download "$dest" && mkdir -p build/sundials-download "$dest"
+  (cd build/sundials-download && apt-get source -qq --download-only "sundials=$version" 2>/dev/null)
+  local v=sundials-"${version%%+*}"
+  tar -xJf build/sundials-download/sundials_*.orig.tar.xz -C "$dest" --wildcards \
+    --transform "s,^$v/include/,," --transform "s,^$v/src/.*/,sundials_src/," --transform "s,^$v/,sundials_src/," \
+    "$v/LICENSE" "$v/NOTICE" "$v/include/cvode/cvode.h" "$v/include/cvode/cvode_ls.h" "$v/include/cvode/cvode_proj.h" \
+    "$v/include/nvector/nvector_serial.h" "$v/include/sunlinsol/sunlinsol_dense.h" \
+    "$v/include/sunmatrix/sunmatrix_"{band,dense,sparse}.h "$v/include/sunnonlinsol/sunnonlinsol_"{newton,fixedpoint}.h \
+    "$v/include/sundials/sundials_"{context,dense,direct,iterative,linearsolver,logger,math,matrix}.h \
+    "$v/include/sundials/sundials_"{nonlinearsolver,nvector,nvector_senswrapper,profiler,types}.h \
+    "$v/src/cvode/cvode"{,_io,_ls,_nls,_proj}.c "$v/src/cvode/cvode"{,_ls,_proj}_impl.h \
+    "$v/src/sundials/sundials_"{context,dense,linearsolver,logger,math,matrix,nonlinearsolver,nvector,nvector_senswrapper}.c \
+    "$v/src/sundials/sundials_"{context_impl,debug,hashmap,logger_impl,utils}.h \
+    "$v/src/nvector/serial/nvector_serial.c" "$v/src/sunlinsol/dense/sunlinsol_dense.c" \
+    "$v/src/sunmatrix/"{band/sunmatrix_band,dense/sunmatrix_dense}.c \
+    "$v/src/sunnonlinsol/"{newton/sunnonlinsol_newton,fixedpoint/sunnonlinsol_fixedpoint}.c
+  cp fmu_src/sundials_config/sundials_config.h fmu_src/sundials_config/sundials_export.h "$dest/sundials/"
+  echo "$version" > "$dest/.version"
 }
 
 build_core() {
@@ -40,6 +80,7 @@ build_fmus() {
 }
 
 install_dependencies
+fetch_sundials_source
 build_core
 build_fmus
 case "$mode" in
