@@ -9,6 +9,7 @@
 
 #include "controller.hpp"
 #include "feedback_linearization.hpp"
+#include "model/constants.hpp"
 #include "model/spacecraft.hpp"
 #include "pd_attitude.hpp"
 
@@ -52,7 +53,7 @@ std::unique_ptr<Component> makeController(const std::string& directory) {
       inertia(i) = value.get<double>();
     }
     controller = std::make_unique<PdAttitude>(inertia, positive(j, "bandwidth", file), positive(j, "torque_max", file),
-                                              2 * M_PI / positive(j, "orbital_rate", file));
+                                              2 * kPi / positive(j, "orbital_rate", file));
   } else {
     throw std::invalid_argument(file + ": type must be flt, qolc or pd (got '" + type + "')");
   }

@@ -1,5 +1,7 @@
 #include "feedback_linearization.hpp"
 
+#include "model/constants.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -14,7 +16,7 @@ const char* kTorque[3] = {"Q_pitch", "Q_roll", "Q_yaw"};
 }  // namespace
 
 FltController::FltController(std::string name, std::string description, double orbitalRate)
-    : Controller(std::move(name), std::move(description), 2 * M_PI / orbitalRate) {
+    : Controller(std::move(name), std::move(description), 2 * kPi / orbitalRate) {
   auto gains = [&](const std::string& prefix, const std::string& suffix, const std::string& unit,
                    const std::string& description, double start) {
     return perAxis([&](int i) { return addParameter(prefix + kAngle[i] + suffix, unit, description + " " + kAngle[i], start); });
@@ -102,7 +104,7 @@ void FeedbackLinearization::compute(double t) {
 }
 
 namespace {
-double orbitalRateOf(const Spacecraft& sc) { return 2 * M_PI / sc.orbit.period; }
+double orbitalRateOf(const Spacecraft& sc) { return 2 * kPi / sc.orbit.period; }
 }  // namespace
 
 QuasiOpenLoop::QuasiOpenLoop(const Spacecraft& spacecraft)

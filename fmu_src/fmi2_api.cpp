@@ -73,6 +73,9 @@ std::string resourcePath(const char* location) {
       out += s[i];
     }
   }
+#ifdef _WIN32
+  if (out.size() > 2 && out[0] == '/' && out[2] == ':') out.erase(0, 1);  // file:///C:/dir -> C:/dir
+#endif
   if (!out.empty() && out.back() != '/') out += '/';
   return out;
 }

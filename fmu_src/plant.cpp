@@ -1,5 +1,7 @@
 #include "plant.hpp"
 
+#include "model/constants.hpp"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -30,7 +32,7 @@ ComponentInfo Plant::info() const {
   for (int k = 0; k < model_->bodyCount(); ++k)
     for (int r = 0; r < model_->body(k).modeCount(); ++r) fastest = std::max(fastest, model_->body(k).modalFrequency(r));
   info.outputInterval = info.stopTime / 1000.0;
-  if (fastest > 0) info.outputInterval = std::min(info.outputInterval, 2.0 * M_PI / fastest);
+  if (fastest > 0) info.outputInterval = std::min(info.outputInterval, 2.0 * kPi / fastest);
   info.providesDirectionalDerivative = true;
   return info;
 }

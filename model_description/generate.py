@@ -79,10 +79,19 @@ def _unknowns(parent: ET.Element, tag: str, variables: list[dict], key: str) -> 
         ET.SubElement(group, "Unknown", index=str(v["vr"] + 1), dependencies=deps)
 
 
-def render(table: dict, *, model_identifier: str = "orbiflex") -> str:
+def _source_files(interface: ET.Element, files: list[str]) -> None:
+    if files:
+        group = ET.SubElement(interface, "SourceFiles")
+        for name in files:
+            ET.SubElement(group, "File", name=name)
+
+
+def render(table: dict, *, model_identifier: str = "orbiflex", source_files: list[str] = (),
+           generation_tool: str = "orbiflex") -> str:
     """Return the text of modelDescription.xml for a variable table.
 
-    ``model_identifier`` names the FMU's binary (``binaries/<platform>/<model_identifier>.so``).
+    ``model_identifier`` names the FMU's binary (``binaries/<platform>/<model_identifier>.so``);
+    ``source_files`` (relative to sources/) are listed as each interface's SourceFiles.
     """
     variables = table["variables"]
     guid = "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, json.dumps(table, sort_keys=True))) + "}"
@@ -91,7 +100,7 @@ def render(table: dict, *, model_identifier: str = "orbiflex") -> str:
         "modelName": table["name"],
         "guid": guid,
         "description": table.get("description", ""),
-        "generationTool": "orbiflex",
+        "generationTool": generation_tool,
         "variableNamingConvention": "structured",
         "numberOfEventIndicators": "0",
     })
@@ -102,6 +111,8 @@ def render(table: dict, *, model_identifier: str = "orbiflex") -> str:
         "providesDirectionalDerivative": "true" if table.get("provides_directional_derivative") else "false",
         "canNotUseMemoryManagementFunctions": "true",
     })
+    for interface in root.findall("ModelExchange") + root.findall("CoSimulation"):
+        _source_files(interface, source_files)
     units = _units(table)
     root.append(_unit_definitions({v["unit"] for v in variables if v["unit"]}, units))
     cats = ET.SubElement(root, "LogCategories")

@@ -1,12 +1,13 @@
 #include "body.hpp"
 
+#include "constants.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
 namespace orbiflex {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kBeamNodes = 64;   // Gauss points along a beam or plate length
 constexpr int kPlateWidthNodesPerMode = 12;
 }  // namespace

@@ -1,5 +1,7 @@
 #include "modes.hpp"
 
+#include "constants.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -7,7 +9,6 @@
 namespace orbiflex {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // Newton on cos(beta) - sign / cosh(beta) = 0, i.e. cos cosh = sign.
 double frequencyRoot(double guess, double sign) {

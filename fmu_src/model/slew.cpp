@@ -64,7 +64,7 @@ double SlewProfile::rate(double t) const {
     if (t <= spec_.start || t >= spec_.start + spec_.duration) return 0.0;
     if (spec_.linear) return spec_.angle / spec_.duration;
     const double tau = (t - spec_.start) / spec_.duration;
-    return spec_.angle / spec_.duration * (1 - std::cos(2 * M_PI * tau));
+    return spec_.angle / spec_.duration * (1 - std::cos(2 * kPi * tau));
   }
   if (t <= spec_.times.front() || t >= spec_.times.back()) return 0.0;
   const int i = segment(t);
@@ -78,7 +78,7 @@ double SlewProfile::acceleration(double t) const {
     if (t <= spec_.start || t >= spec_.start + spec_.duration) return 0.0;
     if (spec_.linear) return 0.0;  // the start and stop impulses of a constant rate are not modelled
     const double tau = (t - spec_.start) / spec_.duration;
-    return spec_.angle / (spec_.duration * spec_.duration) * 2 * M_PI * std::sin(2 * M_PI * tau);
+    return spec_.angle / (spec_.duration * spec_.duration) * 2 * kPi * std::sin(2 * kPi * tau);
   }
   if (t <= spec_.times.front() || t >= spec_.times.back()) return 0.0;
   const int i = segment(t);

@@ -5,6 +5,8 @@
 // both ends, so that the angle, its rate and its acceleration are continuous
 // everywhere (C2), including where the slew starts and stops.
 #pragma once
+#include "constants.hpp"
+
 #include <cmath>
 #include <vector>
 
@@ -49,7 +51,7 @@ template <class S> S SlewProfile::angle(const S& t) const {
     const S tau = (t - spec_.start) * (1.0 / spec_.duration);
     if (spec_.linear) return spec_.angle * tau;
     // Eq. (4.4): A [tau - sin(2 pi tau) / (2 pi)]
-    return spec_.angle * (tau - sin(2.0 * M_PI * tau) * (1.0 / (2.0 * M_PI)));
+    return spec_.angle * (tau - sin(2.0 * kPi * tau) * (1.0 / (2.0 * kPi)));
   }
   if (tv <= spec_.times.front()) return S(spec_.angles.front());
   if (tv >= spec_.times.back()) return S(spec_.angles.back());

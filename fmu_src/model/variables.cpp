@@ -1,5 +1,7 @@
 #include "variables.hpp"
 
+#include "constants.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -369,7 +371,7 @@ S outputValue(const Model& model, const DataT<S>& d, const VectorX<S>& x, const 
   using Vector3 = Vec3<S>;
   switch (v.output) {
     case OutputKind::TrueAnomaly: return d.orbit.theta;
-    case OutputKind::OrbitCount: return (d.orbit.theta - model.spacecraft().orbit.trueAnomalyStart) / (2 * M_PI);
+    case OutputKind::OrbitCount: return (d.orbit.theta - model.spacecraft().orbit.trueAnomalyStart) / (2 * kPi);
     case OutputKind::AngularVelocity: return d.omegaLib(v.i);
     case OutputKind::AngularAcceleration: return d.omegaLibDot(v.i);
     case OutputKind::AngularAccelerationMicroG: return d.omegaLibDot(v.i) / kMicroG;

@@ -75,6 +75,14 @@ def model_identifier(cfg: dict, controller: dict | None = None) -> str:
     return f"orbiflex_{cfg['name']}" + (f"_{controller['type']}" if controller is not None else "")
 
 
+def generation_tool(windows: bool) -> str:
+    """The modelDescription's generationTool: orbiflex, and the Co-Simulation solver each binary carries."""
+    from .source_fmu import SOLVER
+
+    return (f"orbiflex; Co-Simulation solver {SOLVER}: linux64 links Debian's libsundials-dev, "
+            + ("win64 and " if windows else "") + "sources/ compile its C sources (sources/sundials_src)")
+
+
 def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None = None, *,
               controller: dict | None = None) -> Path:
     """Build ``OUTPUT`` (default ``build/fmus/<name>.fmu``) from a YAML configuration.
@@ -96,6 +104,8 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
         The written FMU. An existing file is replaced only once the new FMU
         is complete, so a failed build leaves it intact.
     """
+    from . import source_fmu   # (it imports this module)
+
     cfg = load_config(config_path)
     output = Path(output) if output else REPO / "build" / "fmus" / f"{Path(config_path).stem}.fmu"
     output.parent.mkdir(parents=True, exist_ok=True)
@@ -106,8 +116,12 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
         if controller is not None:
             (resources / "controller.json").write_text(json.dumps(controller, indent=1))
         identifier = model_identifier(cfg, controller)
+        sources = source_fmu.source_files()
+        units = source_fmu.compilation_units(sources)
+        windows = source_fmu.windows_binary(source_fmu.digest(sources))
         try:
-            xml = render(variable_table(resources), model_identifier=identifier)
+            xml = render(variable_table(resources), model_identifier=identifier, source_files=units,
+                         generation_tool=generation_tool(windows is not None))
         except BuildError as error:
             what = f"{config_path}" + (f" ({controller['type']} controller)" if controller is not None else "")
             raise BuildError(f"{what}: {error}") from None
@@ -115,6 +129,11 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
         with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
             z.writestr("modelDescription.xml", xml)
             z.write(library, f"binaries/linux64/{identifier}.so")
+            if windows is not None:
+                z.write(windows, f"binaries/win64/{identifier}.dll")
+            for name, path in sources.items():
+                z.write(path, "sources/" + name)
+            z.writestr("sources/buildDescription.xml", source_fmu.build_description(identifier, units))
             for resource in sorted(resources.iterdir()):
                 z.write(resource, "resources/" + resource.name)
             z.write(config_path, "resources/" + Path(config_path).name)
