@@ -104,12 +104,23 @@ def render(table: dict, *, model_identifier: str = "orbiflex", source_files: lis
         "variableNamingConvention": "structured",
         "numberOfEventIndicators": "0",
     })
-    ET.SubElement(root, "ModelExchange", {
+    common = {
         "modelIdentifier": model_identifier,
         "canGetAndSetFMUstate": "true",
         "canSerializeFMUstate": "true",
         "providesDirectionalDerivative": "true" if table.get("provides_directional_derivative") else "false",
         "canNotUseMemoryManagementFunctions": "true",
+    }
+    ET.SubElement(root, "ModelExchange", common)
+    # Co-Simulation: the same binary integrates with its embedded CVODE (fmu_src/cosimulation.hpp),
+    # any step size, inputs held over a step.
+    ET.SubElement(root, "CoSimulation", {
+        **common,
+        "canHandleVariableCommunicationStepSize": "true",
+        "canInterpolateInputs": "false",
+        "maxOutputDerivativeOrder": "0",
+        "canRunAsynchronuously": "false",
+        "canBeInstantiatedOnlyOncePerProcess": "false",
     })
     for interface in root.findall("ModelExchange") + root.findall("CoSimulation"):
         _source_files(interface, source_files)
@@ -118,8 +129,9 @@ def render(table: dict, *, model_identifier: str = "orbiflex", source_files: lis
     cats = ET.SubElement(root, "LogCategories")
     ET.SubElement(cats, "Category", name="logStatusError", description="Errors")
     ET.SubElement(cats, "Category", name="logAll", description="Everything")
+    tolerance = next(v["start"] for v in variables if v["name"] == "solver.tolerance")
     ET.SubElement(root, "DefaultExperiment", startTime="0.0", stopTime=_fmt(table["period"]),
-                  tolerance="1e-08", stepSize=_fmt(table["output_interval"]))
+                  tolerance=_fmt(tolerance), stepSize=_fmt(table["output_interval"]))
 
     mv = ET.SubElement(root, "ModelVariables")
     for v in variables:
@@ -149,7 +161,8 @@ def render(table: dict, *, model_identifier: str = "orbiflex", source_files: lis
     derivatives = [v for v in variables if "derivative_of" in v]
     _unknowns(ms, "Outputs", outputs, "dependencies")
     _unknowns(ms, "Derivatives", derivatives, "dependencies")
-    initial = sorted(outputs + derivatives, key=lambda v: v["vr"])
+    # States are outputs too (with an exact start value, so not initial unknowns).
+    initial = sorted([v for v in outputs if v["initial"] != "exact"] + derivatives, key=lambda v: v["vr"])
     _unknowns(ms, "InitialUnknowns", initial, "initial_dependencies")
     ET.indent(root)
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
