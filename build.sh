@@ -53,6 +53,7 @@ fetch_sundials_source() {
     "$v/include/sunmatrix/sunmatrix_"{band,dense,sparse}.h "$v/include/sunnonlinsol/sunnonlinsol_"{newton,fixedpoint}.h \
     "$v/include/sundials/sundials_"{context,dense,direct,iterative,linearsolver,logger,math,matrix}.h \
     "$v/include/sundials/sundials_"{nonlinearsolver,nvector,nvector_senswrapper,profiler,types}.h \
+    "$v/include/sundials/sundials_"{context,convertibleto}.hpp \
     "$v/src/cvode/cvode"{,_io,_ls,_nls,_proj}.c "$v/src/cvode/cvode"{,_ls,_proj}_impl.h \
     "$v/src/sundials/sundials_"{context,dense,linearsolver,logger,math,matrix,nonlinearsolver,nvector,nvector_senswrapper}.c \
     "$v/src/sundials/sundials_"{context_impl,debug,hashmap,logger_impl,utils}.h \
@@ -71,6 +72,13 @@ build_core() {
   cmake --build build/core -j "$(nproc)" >/dev/null
 }
 
+# The Windows x86-64 library, cross-compiled once from an FMU's sources/ (mingw-w64, libgcc and
+# libstdc++ static) and packed into every FMU as binaries/win64/<modelIdentifier>.dll.
+build_windows_binary() {
+  echo "== cross-compiling the Windows binary (build/win64/orbiflex.dll)"
+  python3 -m orbiflex.source_fmu "$(nproc)" >/dev/null
+}
+
 build_fmus() {
   echo "== building FMUs"
   mkdir -p build/fmus
@@ -82,6 +90,7 @@ build_fmus() {
 install_dependencies
 fetch_sundials_source
 build_core
+build_windows_binary
 build_fmus
 case "$mode" in
   fmus) ;;

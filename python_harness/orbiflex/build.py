@@ -134,6 +134,7 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
             for name, path in sources.items():
                 z.write(path, "sources/" + name)
             z.writestr("sources/buildDescription.xml", source_fmu.build_description(identifier, units))
+            z.writestr("sources/README.txt", source_fmu.readme(identifier))
             for resource in sorted(resources.iterdir()):
                 z.write(resource, "resources/" + resource.name)
             z.write(config_path, "resources/" + Path(config_path).name)

@@ -96,6 +96,25 @@ def build_description(model_identifier: str, units: list[str]) -> str:
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
 
+def readme(model_identifier: str) -> str:
+    """The text of ``sources/README.txt``: how to compile the binary by hand."""
+    return f"""{model_identifier}: compiling this FMU's binary from sources/ (C99 and C++17 compilers, nothing else)
+
+Linux, in sources/:
+  gcc -std=c99 -O2 -DNDEBUG -fPIC -I. -c sundials_src/*.c
+  g++ -std=c++17 -O2 -DNDEBUG -fPIC -I. -shared -o ../binaries/linux64/{model_identifier}.so *.cpp model/*.cpp *.o
+Windows (mingw-w64):
+  gcc -std=c99 -O2 -DNDEBUG -I. -c sundials_src/*.c
+  g++ -std=c++17 -O2 -DNDEBUG -I. -shared -static -o ../binaries/win64/{model_identifier}.dll *.cpp model/*.cpp *.o
+Or fmpy: fmpy.build.build_platform_binary(UNZIPPED_FMU).
+
+The Co-Simulation solver is {SOLVER} (BSD-3-Clause, sundials_src/LICENSE): its C files and private
+headers are in sundials_src/, its public headers in sundials/, cvode/, nvector/, sunmatrix/, sunlinsol/,
+sunnonlinsol/, configured by sundials/sundials_config.h. Eigen/ (MPL-2.0) and nlohmann/ (MIT) are those
+libraries' headers.
+"""
+
+
 def digest(files: dict[str, Path]) -> str:
     """SHA-256 over the names and contents of the sources (a binary built from them carries it)."""
     h = hashlib.sha256()
