@@ -49,10 +49,14 @@ def test_the_fmu_carries_a_windows_binary_exporting_only_fmi_functions(fel):
 
 
 @pytest.mark.skipif(not WINE.exists(), reason="no wine64 (Debian wine64; ./build.sh installs it)")
-@pytest.mark.parametrize("mode, step, steps", [("me", 0.5, 40), ("cs", 30.0, 10)])
+@pytest.mark.parametrize("mode, step, steps", [("me", 0.01, 300), ("cs", 30.0, 10)])
 def test_the_windows_binary_under_wine_gives_the_linux_states(fel, tmp_path, mode, step, steps):
-    """fel, the same driver loop (ME: classical Runge-Kutta at a fixed step; CS: fmi2DoStep) run on the
-    Linux binary natively and on the Windows binary under wine64."""
+    """fel, the same driver loop run on the Linux binary natively and on the Windows binary under wine64.
+
+    ME (classical Runge-Kutta at a fixed step, the FMU only evaluates derivatives): the same to
+    round-off, 1e-12 of each state's size. CS (each binary's own CVODE, Debian's library against the
+    sources compiled by mingw-w64, with different libm): the same trajectory to the issue's 1e-6 rad
+    and 1e-6 m (measured: 3e-12 rad, 3e-9 m, rates 3e-8 per second)."""
     fmu, directory = fel
     guid, names, refs = state_references(fmu)
     loop = dict(guid=guid, mode=mode, step=step, steps=steps, references=refs)
@@ -63,7 +67,12 @@ def test_the_windows_binary_under_wine_gives_the_linux_states(fel, tmp_path, mod
                   binary="Z:" + str(directory / "binaries/win64/orbiflex_fel.dll"),
                   resources="file:///Z:" + (directory / "resources").as_posix(), env=env, **loop)
     assert linux.shape == windows.shape == (steps, 1 + len(names))
-    assert np.all(np.isfinite(linux)) and np.any(linux[-1, 1:] != 0)
-    difference = np.max(np.abs(windows - linux))
-    print(f"{mode}: max |windows - linux| = {difference:.3g} over {steps} steps of {step} s")
-    assert difference <= (1e-12 if mode == "me" else 1e-9)
+    assert np.array_equal(linux[:, 0], windows[:, 0])
+    x, difference = linux[:, 1:], np.max(np.abs(windows[:, 1:] - linux[:, 1:]), axis=0)
+    assert np.all(np.isfinite(x)) and np.all(np.max(np.abs(x), axis=0) > 0)
+    print(f"{mode}: max |windows - linux| = {difference.max():.3g} ({names[difference.argmax()]}) over {steps} "
+          f"steps of {step} s")
+    if mode == "me":
+        assert np.all(difference <= 1e-12 * np.max(np.abs(x), axis=0))
+    else:
+        assert np.all(difference <= 1e-6)
