@@ -52,8 +52,8 @@ def builds(tmp_path_factory):
     return shipped, rebuilt
 
 
-def test_sources_are_listed_for_fmi2_and_fmi3(builds):
-    shipped, _ = builds
+def test_sources_are_listed_for_fmi2_and_fmi3():
+    shipped = fmu_for(CONFIGS / "fel.yaml")
     md = read_model_description(str(shipped))
     names = zipfile.ZipFile(shipped).namelist()
     units = compilation_units([n.removeprefix("sources/") for n in names if n.startswith("sources/")])
@@ -61,9 +61,7 @@ def test_sources_are_listed_for_fmi2_and_fmi3(builds):
     assert "fmi2_api.cpp" in units and "cosimulation.cpp" in units and "sundials_src/cvode.c" in units
     assert {"sources/Eigen/Dense", "sources/nlohmann/json.hpp", "sources/fmi2Functions.h",
             "sources/sundials/sundials_config.h", "sources/sundials_src/LICENSE"} <= set(names)
-    with zipfile.ZipFile(shipped) as z:
-        description = read_build_description(z.open("sources/buildDescription.xml"))  # validates against the XSD
-    (config,) = description
+    (config,) = read_build_description(str(shipped))   # validated against fmi3BuildDescription.xsd
     assert config.modelIdentifier == md.modelExchange.modelIdentifier
     assert [s.language for s in config.sourceFileSets] == ["C99", "C++17"]
     assert sum((s.sourceFiles for s in config.sourceFileSets), []) == units
