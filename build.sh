@@ -8,7 +8,7 @@ cd "$(dirname "$0")"
 mode="${1:-all}"
 case "$mode" in all|fmus|test) ;; *) echo "usage: ./build.sh [fmus|test]" >&2; exit 2 ;; esac
 
-DEBIAN_PACKAGES=(g++ cmake make libeigen3-dev nlohmann-json3-dev libsundials-dev python3-pip
+DEBIAN_PACKAGES=(g++ cmake make libeigen3-dev nlohmann-json3-dev libsundials-dev python3-pip xz-utils
                  g++-mingw-w64-x86-64-win32 gcc-mingw-w64-x86-64-win32 wine64)   # the Windows binary and its test
 
 install_dependencies() {
