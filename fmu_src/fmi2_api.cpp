@@ -243,6 +243,12 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
 fmi2Status fmi2Terminate(fmi2Component c) {
   return guarded(c, "fmi2Terminate", [&](Instance& inst) {
     requireMode(inst, "fmi2Terminate", {Mode::Event, Mode::ContinuousTime, Mode::StepComplete, Mode::StepFailed});
+    if (inst.cosimulation) {
+      const CoSimulation::Counters n = inst.cosimulation->counters();
+      inst.log(fmi2OK, "logAll", "Co-Simulation counters: " + std::to_string(n.steps) + " internal steps, " +
+                                     std::to_string(n.rhs) + " right-hand sides, " + std::to_string(n.jacobians) +
+                                     " Jacobians (" + inst.cosimulation->solverName() + ")");
+    }
     inst.mode = Mode::Terminated;
     return fmi2OK;
   });
@@ -271,8 +277,14 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
   return guarded(c, "fmi2SetReal", [&](Instance& inst) {
     requireMode(inst, "fmi2SetReal",
                 {Mode::Instantiated, Mode::Initialization, Mode::Event, Mode::ContinuousTime, Mode::StepComplete});
-    for (size_t i = 0; i < nvr; ++i) setValue(inst, variableAt(inst, vr[i]), value[i]);
-    if (inst.mode == Mode::StepComplete) configureSolver(inst);  // parameters may have changed: restart the solver
+    bool parameterSet = false;
+    for (size_t i = 0; i < nvr; ++i) {
+      const Variable& v = variableAt(inst, vr[i]);
+      setValue(inst, v, value[i]);
+      parameterSet = parameterSet || v.binding == Binding::Parameter || v.binding == Binding::Solver;
+    }
+    // A parameter changes the model or the solver: restart it (an input change the driver sees itself).
+    if (inst.mode == Mode::StepComplete && parameterSet) configureSolver(inst);
     return fmi2OK;
   });
 }
@@ -316,7 +328,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state) {
       throw FmiError(std::string("the FMU state was taken in ") + modeName(s->mode) + ", which this instance's interface does not have");
     inst.component->restore(s->state);
     inst.mode = s->mode;
-    if (inst.cosimulation) inst.cosimulation->invalidate();
+    if (inst.cosimulation) configureSolver(inst);  // the snapshot's solver settings; the solver restarts
     return fmi2OK;
   });
 }
@@ -536,7 +548,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
       throw FmiError("the step to " + std::to_string(t + h) + " s passes the stop time " + std::to_string(inst.stopTime) +
                      " s of fmi2SetupExperiment");
     try {
-      cs.doStep(h);
+      cs.doStep(currentCommunicationPoint + h - t);  // lands on the master's communication point
     } catch (const StepFailed& e) {
       inst.mode = Mode::StepFailed;
       inst.log(fmi2Discard, "logStatusError", "fmi2DoStep from t = " + std::to_string(t) + " s by " + std::to_string(h) +
