@@ -59,6 +59,10 @@ inline std::string resourceDirectory(const char* location) {
       out += s[i];
     }
   }
+#ifdef _WIN32
+  if (uri && out.size() > 2 && out[0] == '/' && out[2] == ':') out.erase(0, 1);  // file:///C:/dir -> C:/dir
+  if (!out.empty() && out.back() == '\\') out.back() = '/';
+#endif
   if (!out.empty() && out.back() != '/') out += '/';
   return out;
 }

@@ -1,5 +1,7 @@
 #include "plant.hpp"
 
+#include "model/constants.hpp"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -22,7 +24,7 @@ constexpr double kSingularityError = 1e-8;
 std::string degrees(double angle) {
   std::ostringstream os;
   os.precision(6);
-  os << angle * 180 / M_PI << " deg";
+  os << angle * 180 / kPi << " deg";
   return os.str();
 }
 }  // namespace
@@ -46,7 +48,7 @@ ComponentInfo Plant::info() const {
   for (int k = 0; k < model_->bodyCount(); ++k)
     for (int r = 0; r < model_->body(k).modeCount(); ++r) fastest = std::max(fastest, model_->body(k).modalFrequency(r));
   info.outputInterval = info.stopTime / 1000.0;
-  if (fastest > 0) info.outputInterval = std::min(info.outputInterval, 2.0 * M_PI / fastest);
+  if (fastest > 0) info.outputInterval = std::min(info.outputInterval, 2.0 * kPi / fastest);
   info.providesDirectionalDerivative = true;
   return info;
 }

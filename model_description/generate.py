@@ -133,26 +133,42 @@ def _text(root: ET.Element) -> str:
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
 
-def render(table: dict, fmi_version: int = 2) -> str:
-    """Return the text of modelDescription.xml (FMI 2.0 or 3.0) for a variable table."""
+def _source_files(interface: ET.Element, files: list[str]) -> None:
+    if files:
+        group = ET.SubElement(interface, "SourceFiles")
+        for name in files:
+            ET.SubElement(group, "File", name=name)
+
+
+def render(table: dict, fmi_version: int = 2, *, model_identifier: str = "orbiflex", source_files: list[str] = (),
+           generation_tool: str = "orbiflex") -> str:
+    """Return the text of modelDescription.xml (FMI 2.0 or 3.0) for a variable table.
+
+    ``model_identifier`` names the FMU's binary (``binaries/<platform>/<model_identifier>.so``);
+    ``source_files`` (relative to sources/) are listed as each FMI 2 interface's SourceFiles (FMI 3
+    lists them in sources/buildDescription.xml instead).
+    """
     if fmi_version not in (2, 3):
         raise ValueError(f"FMI version must be 2 or 3 (got {fmi_version!r})")
-    return _render_fmi2(table) if fmi_version == 2 else _render_fmi3(table)
+    if fmi_version == 2:
+        return _render_fmi2(table, model_identifier=model_identifier, source_files=source_files,
+                            generation_tool=generation_tool)
+    return _render_fmi3(table, model_identifier=model_identifier, generation_tool=generation_tool)
 
 
-def _render_fmi2(table: dict) -> str:
+def _render_fmi2(table: dict, *, model_identifier: str, source_files: list[str], generation_tool: str) -> str:
     variables = table["variables"]
     root = ET.Element("fmiModelDescription", {
         "fmiVersion": "2.0",
         "modelName": table["name"],
         "guid": table["token"],   # the binary's own identity of these resources (fmu_src/fmu_state.hpp)
         "description": table.get("description", ""),
-        "generationTool": "orbiflex",
+        "generationTool": generation_tool,
         "variableNamingConvention": "structured",
         "numberOfEventIndicators": "0",
     })
     common = {
-        "modelIdentifier": "orbiflex",
+        "modelIdentifier": model_identifier,
         "canGetAndSetFMUstate": "true",
         "canSerializeFMUstate": "true",
         "providesDirectionalDerivative": "true" if table.get("provides_directional_derivative") else "false",
@@ -169,6 +185,8 @@ def _render_fmi2(table: dict) -> str:
         "canRunAsynchronuously": "false",
         "canBeInstantiatedOnlyOncePerProcess": "false",
     })
+    for interface in root.findall("ModelExchange") + root.findall("CoSimulation"):
+        _source_files(interface, source_files)
     units = _units(table)
     root.append(_unit_definitions({v["unit"] for v in variables if v["unit"]}, units))
     _log_categories(root)
@@ -190,7 +208,7 @@ def _render_fmi2(table: dict) -> str:
     return _text(root)
 
 
-def _render_fmi3(table: dict) -> str:
+def _render_fmi3(table: dict, *, model_identifier: str, generation_tool: str) -> str:
     """FMI 3.0: Float64 variables, dependencies and derivatives by value reference, instantiationToken."""
     variables = table["variables"]
     root = ET.Element("fmiModelDescription", {
@@ -198,11 +216,11 @@ def _render_fmi3(table: dict) -> str:
         "modelName": table["name"],
         "instantiationToken": table["token"],
         "description": table.get("description", ""),
-        "generationTool": "orbiflex",
+        "generationTool": generation_tool,
         "variableNamingConvention": "structured",
     })
     common = {
-        "modelIdentifier": "orbiflex",
+        "modelIdentifier": model_identifier,
         "canGetAndSetFMUState": "true",
         "canSerializeFMUState": "true",
         "providesDirectionalDerivatives": "true" if table.get("provides_directional_derivative") else "false",

@@ -68,8 +68,24 @@ def variable_table(resources: Path) -> dict:
     return json.loads(proc.stdout)
 
 
-#: Where each FMI version keeps the Linux x86-64 binary.
-BINARY_DIRECTORY = {2: "binaries/linux64", 3: "binaries/x86_64-linux"}
+#: Where each FMI version keeps the x86-64 binaries, Linux and Windows.
+BINARY_DIRECTORY = {2: {"linux": "binaries/linux64", "windows": "binaries/win64"},
+                    3: {"linux": "binaries/x86_64-linux", "windows": "binaries/x86_64-windows"}}
+
+
+def model_identifier(cfg: dict, controller: dict | None = None) -> str:
+    """The FMU's modelIdentifier, unique per spacecraft and controller type: ``orbiflex_<name>`` or
+    ``orbiflex_<name>_<controller type>`` (its binaries are named after it, so that FMUs of different
+    spacecraft load side by side in one process)."""
+    return f"orbiflex_{cfg['name']}" + (f"_{controller['type']}" if controller is not None else "")
+
+
+def generation_tool(windows: bool) -> str:
+    """The modelDescription's generationTool: orbiflex, and the Co-Simulation solver each binary carries."""
+    from .source_fmu import SOLVER
+
+    return (f"orbiflex; Co-Simulation solver {SOLVER}: the Linux binary links Debian's libsundials-dev, "
+            + ("the Windows binary and " if windows else "") + "sources/ compile its C sources (sources/sundials_src)")
 
 
 def build_fmu(config_path: str | os.PathLike | Spacecraft, output: str | os.PathLike | None = None, *,
@@ -96,6 +112,8 @@ def build_fmu(config_path: str | os.PathLike | Spacecraft, output: str | os.Path
         The written FMU. An existing file is replaced only once the new FMU
         is complete, so a failed build leaves it intact.
     """
+    from . import source_fmu   # (it imports this module)
+
     if fmi_version not in BINARY_DIRECTORY:
         raise BuildError(f"FMI version must be 2 or 3 (got {fmi_version!r})")
     spacecraft = config_path if isinstance(config_path, Spacecraft) else Spacecraft.from_yaml(config_path)
@@ -109,15 +127,27 @@ def build_fmu(config_path: str | os.PathLike | Spacecraft, output: str | os.Path
         write_normalized_json(cfg, resources / "spacecraft.json")
         if controller is not None:
             (resources / "controller.json").write_text(json.dumps(controller, indent=1))
+        identifier = model_identifier(cfg, controller)
+        sources = source_fmu.source_files()
+        units = source_fmu.compilation_units(sources)
+        windows = source_fmu.windows_binary(source_fmu.digest(sources))
         try:
-            xml = render(variable_table(resources), fmi_version)
+            xml = render(variable_table(resources), fmi_version, model_identifier=identifier, source_files=units,
+                         generation_tool=generation_tool(windows is not None))
         except BuildError as error:
             what = f"{source}" + (f" ({controller['type']} controller)" if controller is not None else "")
             raise BuildError(f"{what}: {error}") from None
         partial = output.with_suffix(".fmu.partial")
         with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
             z.writestr("modelDescription.xml", xml)
-            z.write(library, f"{BINARY_DIRECTORY[fmi_version]}/orbiflex.so")
+            binaries = BINARY_DIRECTORY[fmi_version]
+            z.write(library, f"{binaries['linux']}/{identifier}.so")
+            if windows is not None:
+                z.write(windows, f"{binaries['windows']}/{identifier}.dll")
+            for name, path in sources.items():
+                z.write(path, "sources/" + name)
+            z.writestr("sources/buildDescription.xml", source_fmu.build_description(identifier, units))
+            z.writestr("sources/README.txt", source_fmu.readme(identifier))
             for resource in sorted(resources.iterdir()):
                 z.write(resource, "resources/" + resource.name)
             z.writestr("resources/" + source.name, spacecraft.to_yaml() if isinstance(config_path, Spacecraft)
