@@ -26,7 +26,7 @@ target_compile_options(orbiflex_model PRIVATE -Wall -Wextra)
 # The FMU components: the spacecraft (plant) and the controllers (../controllers).
 set(CONTROLLERS ${CMAKE_CURRENT_SOURCE_DIR}/../controllers)
 add_library(orbiflex_components STATIC
-  component.cpp plant.cpp
+  component.cpp plant.cpp oscillator.cpp
   ${CONTROLLERS}/controller.cpp ${CONTROLLERS}/feedback_linearization.cpp ${CONTROLLERS}/pd_attitude.cpp
   ${CONTROLLERS}/controller_factory.cpp)
 target_include_directories(orbiflex_components PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CONTROLLERS})

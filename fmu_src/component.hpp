@@ -65,7 +65,8 @@ class Component {
 };
 
 // The component an FMU's resources describe: resources/controller.json makes
-// a controller (controllers/controller_factory.cpp), otherwise the spacecraft
+// a controller (controllers/controller_factory.cpp), resources/oscillator.json
+// the benchmark's reference oscillator (oscillator.hpp), otherwise the spacecraft
 // of resources/spacecraft.json. Throws with a message naming the problem.
 std::unique_ptr<Component> makeComponent(const std::string& resourceDirectory);
 

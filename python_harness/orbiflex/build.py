@@ -92,7 +92,6 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
     cfg = load_config(config_path)
     output = Path(output) if output else REPO / "build" / "fmus" / f"{Path(config_path).stem}.fmu"
     output.parent.mkdir(parents=True, exist_ok=True)
-    library = core_binary("orbiflex.so")
     with tempfile.TemporaryDirectory() as tmp:
         resources = Path(tmp)
         write_normalized_json(cfg, resources / "spacecraft.json")
@@ -103,12 +102,18 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
         except BuildError as error:
             what = f"{config_path}" + (f" ({controller['type']} controller)" if controller is not None else "")
             raise BuildError(f"{what}: {error}") from None
-        partial = output.with_suffix(".fmu.partial")
-        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
-            z.writestr("modelDescription.xml", xml)
-            z.write(library, "binaries/linux64/orbiflex.so")
-            for resource in sorted(resources.iterdir()):
-                z.write(resource, "resources/" + resource.name)
-            z.write(config_path, "resources/" + Path(config_path).name)
-        partial.replace(output)
+        package_fmu(resources, xml, output, extra_resources=[Path(config_path)])
+    return output
+
+
+def package_fmu(resources: Path, xml: str, output: Path, *, extra_resources=()) -> Path:
+    """Zip modelDescription.xml, the core library and ``resources`` (plus
+    ``extra_resources``) into ``output``, replacing it only once complete."""
+    partial = output.with_suffix(".fmu.partial")
+    with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("modelDescription.xml", xml)
+        z.write(core_binary("orbiflex.so"), "binaries/linux64/orbiflex.so")
+        for resource in [*sorted(resources.iterdir()), *extra_resources]:
+            z.write(resource, "resources/" + resource.name)
+    partial.replace(output)
     return output
