@@ -27,6 +27,32 @@ template <class S> void bodyMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
   b.Mk.bottomRightCorner(nz, nz) = I.modalMass.cast<S>();
 }
 
+// Kane's projection of the body mass matrix on the body's active columns,
+// MJ = Mk JLa and MJJ = JLa^T Mk JLa, by the 3-row blocks of JLa = [V; W; Z]
+// (origin velocity, angular velocity, deformation rates): every product over
+// the 6 rigid rows has a fixed inner dimension of 3.
+template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
+  const int nz = bm.shapeCount();
+  const auto V = b.JLa.template topRows<3>();
+  const auto W = b.JLa.template middleRows<3>(3);
+  const Mat3<S> Mvv = b.Mk.template block<3, 3>(0, 0), Mvw = b.Mk.template block<3, 3>(0, 3);
+  const Mat3<S> Mwv = b.Mk.template block<3, 3>(3, 0), Mww = b.Mk.template block<3, 3>(3, 3);
+  auto top = b.MJ.template topRows<3>();
+  auto middle = b.MJ.template middleRows<3>(3);
+  top.noalias() = Mvv.lazyProduct(V) + Mvw.lazyProduct(W);
+  middle.noalias() = Mwv.lazyProduct(V) + Mww.lazyProduct(W);
+  if (nz > 0) {
+    const auto Z = b.JLa.bottomRows(nz);
+    const auto Mvz = b.Mk.block(0, 6, 3, nz), Mwz = b.Mk.block(3, 6, 3, nz);
+    top.noalias() += Mvz.lazyProduct(Z);
+    middle.noalias() += Mwz.lazyProduct(Z);
+    b.MJ.bottomRows(nz).noalias() = Mvz.transpose().lazyProduct(V) + Mwz.transpose().lazyProduct(W) +
+                                    b.Mk.bottomRightCorner(nz, nz).lazyProduct(Z);
+  }
+  b.MJJ.noalias() = V.transpose().lazyProduct(top) + W.transpose().lazyProduct(middle);
+  if (nz > 0) b.MJJ.noalias() += b.JLa.bottomRows(nz).transpose().lazyProduct(b.MJ.bottomRows(nz));
+}
+
 // Kane's generalized force of body k, local frame (V, Omega, zeta rows):
 // gravity-gradient field f = -mu/R^3 (E - 3 l l^T) r per unit mass (from
 // Eq. 2.38), strain energy (Eq. 2.40) and modal damping, minus the
@@ -68,10 +94,11 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   b.elasticEnergy = 0;
   for (int r = 0; r < nz; ++r) {
     S coriolis = 0;
-    for (int s = 0; s < nz; ++s) coriolis += b.zetaDot(s) * (Wx * I.Q[s * nz + r]).trace();
-    const S inertial = I.S1.col(r).dot(A0) + (X * b.P[r].transpose()).trace() + 2.0 * coriolis +
+    // tr(A B^T) = sum of A .* B: 9 products instead of a 3 x 3 matrix product
+    for (int s = 0; s < nz; ++s) coriolis += b.zetaDot(s) * Wx.cwiseProduct(I.Q[s * nz + r].transpose()).sum();
+    const S inertial = I.S1.col(r).dot(A0) + X.cwiseProduct(b.P[r]).sum() + 2.0 * coriolis +
                        I.modalMass.row(r).dot(b.zetaAcc0);
-    const S gravity = g * (I.S1.col(r).dot(dG) + (G * b.P[r].transpose()).trace());
+    const S gravity = g * (I.S1.col(r).dot(dG) + G.cwiseProduct(b.P[r]).sum());
     const S stiffness = I.K.row(r).dot(b.zeta);
     b.elasticEnergy += 0.5 * b.zeta(r) * stiffness;  // Eq. (2.40): U_e = zeta^T K zeta / 2
     const S elastic = stiffness + (r < nk ? S(I.C.row(r).dot(b.zetaDot.head(nk))) : S(0.0));
@@ -81,6 +108,8 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
 }
 
 template void bodyMassMatrix(const BodyModel&, BodyState&);
+template void projectMassMatrix(const BodyModel&, BodyState&);
+template void projectMassMatrix(const BodyModel&, BodyStateT<DualNumber>&);
 template void bodyMassMatrix(const BodyModel&, BodyStateT<DualNumber>&);
 template Eigen::Vector3d bodyForce(const BodyModel&, BodyState&, const Eigen::Vector3d&, const Eigen::Vector3d&, double);
 template Vec3<DualNumber> bodyForce(const BodyModel&, BodyStateT<DualNumber>&, const Vec3<DualNumber>&,

@@ -82,30 +82,36 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   using Vector3 = Vec3<S>;
   using Matrix3 = Mat3<S>;
   const int n = model.coordinateCount(), np = model.prescribedCount();
-  d.t = t;
+  if (t != d.t) {
+    d.t = t;
+    d.orbit = model.orbit().at(t);
+    d.sunOrbit = sunInOrbitFrame(model.spacecraft().orbit, d.orbit.theta);
+    // Prescribed motion: theta and the slew angles with their rates and accelerations.
+    d.qdExt(n) = d.orbit.thetaDot;
+    d.prescribedAcc(0) = d.orbit.thetaDDot;
+    for (std::size_t s = 0; s < model.slewBodies().size(); ++s) {
+      const SlewProfile& slew = model.slew(model.slewBodies()[s]);
+      d.slewAngle(s) = slew.angle(t);
+      d.qdExt(n + 1 + s) = slew.rate(t);
+      d.prescribedAcc(1 + s) = slew.acceleration(t);
+    }
+    for (int k : model.deployBodies()) {
+      const BodyModel& bm = model.body(k);
+      BodyStateT<S>& b = d.body[k];
+      const int col = model.deployColumn(k);
+      b.length = bm.deployStartLength() + bm.deployProfile().angle(t);
+      b.lengthRate = bm.deployProfile().rate(t);
+      d.qdExt(col) = b.lengthRate;
+      d.prescribedAcc(col - n) = bm.deployProfile().acceleration(t);
+      bm.integralsAt(b.length, b.integrals);
+    }
+  }
   d.attitude = q.template head<3>();
-  d.orbit = model.orbit().at(t);
-  // Prescribed motion: theta and the slew angles with their rates and accelerations.
   d.qdExt.head(n) = qd;
-  d.qdExt(n) = d.orbit.thetaDot;
-  d.prescribedAcc(0) = d.orbit.thetaDDot;
-  for (std::size_t s = 0; s < model.slewBodies().size(); ++s) {
-    const SlewProfile& slew = model.slew(model.slewBodies()[s]);
-    d.slewAngle(s) = slew.angle(t);
-    d.qdExt(n + 1 + s) = slew.rate(t);
-    d.prescribedAcc(1 + s) = slew.acceleration(t);
-  }
-  for (int k : model.deployBodies()) {
-    const BodyModel& bm = model.body(k);
-    BodyStateT<S>& b = d.body[k];
-    const int col = model.deployColumn(k);
-    b.length = bm.deployStartLength() + bm.deployProfile().angle(t);
-    b.lengthRate = bm.deployProfile().rate(t);
-    d.qdExt(col) = b.lengthRate;
-    d.prescribedAcc(col - n) = bm.deployProfile().acceleration(t);
-    bm.integralsAt(b.length, b.integrals);
-  }
-  d.sun = attitudeMatrix(q(0), q(1), q(2)).transpose() * sunInOrbitFrame(model.spacecraft().orbit, d.orbit.theta);
+  d.attitudeMatrix = attitudeMatrix(q(0), q(1), q(2));
+  d.E = eulerRateMatrix(q(1), q(2));
+  d.Edot = eulerRateMatrixDot(q(1), q(2), qd(1), qd(2));
+  d.sun = d.attitudeMatrix.transpose() * d.sunOrbit;
   frameKinematics(model, d, q, qd);
 
   // Instantaneous centre of mass (Eq. 2.11) and the second moments about it.
@@ -122,7 +128,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
               b.C * b.N * b.C.transpose();
   }
   d.inertiaSys = d.Nsys.trace() * Matrix3::Identity() - d.Nsys;  // Eq. (2.36)
-  d.l = localVertical(q(0), q(1), q(2));
+  d.l = d.attitudeMatrix.row(1).transpose();  // Eq. (2.39): the local vertical Y_s in F_c
 
   d.massExt.setZero();
   d.momentum.setZero();
@@ -139,14 +145,13 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     const std::vector<int>& cols = model.activeColumns(k);
     const int na = static_cast<int>(cols.size());
     for (int c = 0; c < na; ++c) b.JLa.col(c) = b.JL.col(cols[c]);
-    b.MJ.noalias() = b.Mk * b.JLa;
+    projectMassMatrix(bm, b);
     // Momenta of the body (local): linear, and angular about its origin.
     Eigen::Matrix<S, 6, 1> p = Eigen::Matrix<S, 6, 1>::Zero();
     for (int c = 0; c < na; ++c) p += b.MJ.col(c).template head<6>() * d.qdExt(cols[c]);
     const Vector3 linear = b.C * p.template head<3>();
     d.linearMomentum += linear;
     d.angularMomentum += b.o.cross(linear) + b.C * p.template tail<3>();
-    b.MJJ.noalias() = b.JLa.transpose() * b.MJ;
     d.cmAccel0 += bodyForce(bm, b, d.l, d.cm, d.orbit.muOverR3);
     b.JF.noalias() = b.JLa.transpose() * b.force;
     // deployment_model: thesis_appendage: Eq. (4.6)'s (m'/m) dT/dq_dot per deploying body, with the body's
@@ -162,16 +167,16 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     d.potentialElastic += b.elasticEnergy;
   }
   // Angular momentum about the centre of mass, in F_s components.
-  d.angularMomentum = attitudeMatrix(q(0), q(1), q(2)) * (d.angularMomentum - d.cm.cross(d.linearMomentum));
+  d.angularMomentum = d.attitudeMatrix * (d.angularMomentum - d.cm.cross(d.linearMomentum));
   // Kinetic energy relative to the moving centre of mass: subtract the motion
   // of C^f (DESIGN §4.2), i.e. a point mass -M at the centre of mass.
-  d.massExt.noalias() -= (1.0 / M) * d.momentum.transpose() * d.momentum;
+  d.massExt.noalias() -= (1.0 / M) * d.momentum.transpose().lazyProduct(d.momentum);
   d.forceExt.noalias() += (1.0 / M) * d.momentum.transpose() * d.cmAccel0;
 
   // Applied forces: control torques.
   d.rhs = d.forceExt.head(n);
   d.rhs.noalias() -= d.massExt.topRightCorner(n, np) * d.prescribedAcc;
-  const Matrix3 E = eulerRateMatrix(q(1), q(2));
+  const Matrix3& E = d.E;
   d.rhs.template head<3>() += inputs.generalizedTorque + E.transpose() * inputs.bodyTorque;
 
   d.scratchExt.noalias() = d.massExt * d.qdExt;  // generalized momenta dT/dq_dot (and of the prescribed motion)
@@ -217,7 +222,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   d.potentialGravity = 0.5 * d.orbit.muOverR3 * (d.Nsys.trace() - 3.0 * d.l.dot(d.Nsys * d.l));
   // Eq. (3.11) and its rate.
   d.omegaLib = E * qd.template head<3>();
-  d.omegaLibDot = E * d.qdd.template head<3>() + eulerRateMatrixDot(q(1), q(2), qd(1), qd(2)) * qd.template head<3>();
+  d.omegaLibDot = E * d.qdd.template head<3>() + d.Edot * qd.template head<3>();
   return finiteValues(d.qdd) && std::isfinite(scalarValue(d.kinetic));
 }
 

@@ -3,6 +3,7 @@
 // integrals (DESIGN §4): no loop over material points, no allocation.
 #pragma once
 #include <Eigen/Dense>
+#include <limits>
 #include <vector>
 
 #include "dual.hpp"
@@ -85,9 +86,13 @@ template <class S> struct DataT {
   PositiveSolver<S> solverFlexible;
   MatrixX<S> flexibleRhs;     // (n-3) x 4: [M_fr  F_f]
 
-  // Results of the last evaluation.
-  double t = 0;
+  // Results of the last evaluation. What depends on the time alone (orbit,
+  // sun in F_s, prescribed motion, deployed lengths and their integrals) is
+  // kept while the time stays the same (t is NaN until the first evaluation).
+  double t = std::numeric_limits<double>::quiet_NaN();
   OrbitState orbit{};
+  Vector3 sunOrbit;                           // the sun in F_s (Eq. 2.3)
+  Matrix3 attitudeMatrix, E, Edot;            // F_c -> F_s; Eq. (2.2)'s rate matrix and its rate
   Vector3 l, sun, cm, omegaLib, omegaLibDot;  // sun: F_c components
   Vector3 linearMomentum, angularMomentum;    // about O_c in F_c; then about C^f in F_s
   Eigen::VectorXd slewAngle;                  // per slewing body

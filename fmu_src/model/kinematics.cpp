@@ -56,8 +56,8 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
   using Vector3 = Vec3<S>;
   using Matrix3 = Mat3<S>;
   const int n = model.coordinateCount();
-  const Matrix3 E = eulerRateMatrix(q(1), q(2));
-  const Matrix3 dE = eulerRateMatrixDot(q(1), q(2), qd(1), qd(2));
+  const Matrix3& E = d.E;
+  const Matrix3& dE = d.Edot;
   Vector3 betaDot = qd.template head<3>();
   betaDot(0) += d.orbit.thetaDot;
 
@@ -104,8 +104,8 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       b.JV.row(2) += x(1) * p.JW.row(0) - x(0) * p.JW.row(1);
       b.JW = p.JW;
       if (np > 0) {
-        b.JV.noalias() += (p.C * j.attachDisplacement) * Jzeta;
-        b.JW.noalias() += (p.C * G * j.attachRotation) * Jzeta;
+        b.JV.noalias() += (p.C * j.attachDisplacement).lazyProduct(Jzeta);
+        b.JW.noalias() += (p.C * G * j.attachRotation).lazyProduct(Jzeta);
       }
       b.V = p.V + p.W.cross(x) + jointVel;
       b.W = p.W + p.C * omegaF;
@@ -115,7 +115,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       const int col = model.slewColumn(k);
       if (col >= 0) {  // prescribed rotation about the body's own axis (Eq. 2.1's mu)
         const int axis = model.spacecraft().bodies[k].slew.axis;
-        b.C = b.C * rotAxis(axis, model.slew(k).angle(d.t));
+        b.C = b.C * rotAxis(axis, d.slewAngle(col - n - 1));
         const Vector3 e = b.C.col(axis);
         b.JW.col(col) += e;
         b.alpha0 += b.W.cross(e * d.qdExt(col));

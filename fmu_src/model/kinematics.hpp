@@ -15,8 +15,8 @@ template <class S> const ShapeIntegrals& integralsOf(const BodyModel& bm, const 
   return bm.deploying() ? b.integrals : bm.integrals();
 }
 
-// Fills Data::body for (q, q_d); Data::orbit, sun, qdExt and the deploying
-// bodies' lengths must be set for the present time.
+// Fills Data::body for (q, q_d); Data::orbit, sun, E, Edot, slewAngle, qdExt
+// and the deploying bodies' lengths must be set for the present time.
 template <class S>
 void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const VectorX<S>>& q,
                      const Eigen::Ref<const VectorX<S>>& qd);

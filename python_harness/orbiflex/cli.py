@@ -6,7 +6,7 @@
     orbiflex control CONFIG.yaml (--controller flt|qclc|qolc|pd|lqr | --loop LOOP.yaml) [--orbits N] [--kp-bar K --kv-bar K |
                      --kp K --kv K | --kd K] [--switch-on S] [--bandwidth W] [--torque-max T]
                      [--lqr-weights DEG DEG/S N.M] [--set NAME=VALUE ...] [--sample-time S]
-                     [--output FILE.csv] [--plot FILE.png]
+                     [--output FILE.csv] [--plot FILE.png] [--no-progress]
     orbiflex simulate CONFIG [--orbits N] [--set NAME=VALUE ...] [--output FILE.csv]
                              [--plot FILE.png] [--rtol R] [--output-interval S]
                              [--solver CVode|Euler] [--step-size S] [--no-progress]
@@ -102,6 +102,7 @@ def _parser():
     control.add_argument("--sample-time", type=float, metavar="S", help="sample and hold the controller output")
     control.add_argument("--output", metavar="FILE.csv", help="write the run as CSV")
     control.add_argument("--plot", metavar="FILE.png", help="plot attitude, torques and deflections")
+    control.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     control.set_defaults(command=_control)
 
     simulate = commands.add_parser("simulate", help="simulate a configuration or FMU for some orbits")
@@ -174,7 +175,7 @@ def _control(arguments):
                       switch_on_time=arguments.switch_on, bandwidth=arguments.bandwidth,
                       torque_max=arguments.torque_max, lqr_weights=arguments.lqr_weights,
                       parameters=parse_assignments(arguments.assignments), sample_time=arguments.sample_time,
-                      loop=arguments.loop)
+                      loop=arguments.loop, progress=arguments.progress)
     print(f"{run.description}: {arguments.orbits:g} orbit(s), {time.perf_counter() - wall_start:.1f} s wall time")
     width = max(len(name) for name in run.metrics)
     for name, value in run.metrics.items():

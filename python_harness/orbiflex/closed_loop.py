@@ -16,9 +16,11 @@ from __future__ import annotations
 
 import contextlib
 import math
+import sys
 
 import numpy as np
 from scipy.integrate import solve_ivp
+from tqdm import tqdm
 
 from .errors import SimulationError
 from .fmu import PlantFunction
@@ -63,7 +65,7 @@ def reduced_dynamics(plant, t, x):
 
 
 def simulate_closed_loop(fmu_path, controller, *, t_end, method="LSODA", rtol=1e-10, atol=None,
-                         parameters=None, x0=None, sample_time=None, record=(), max_step=None):
+                         parameters=None, x0=None, sample_time=None, record=(), max_step=None, progress=False):
     """Integrate an orbiflex plant FMU under feedback.
 
     Parameters
@@ -101,6 +103,8 @@ def simulate_closed_loop(fmu_path, controller, *, t_end, method="LSODA", rtol=1e
         Plant output names to record at the output times.
     max_step : float, optional
         Largest integration step (passed to ``solve_ivp``).
+    progress : bool, optional
+        Show a progress bar on stderr once the run has taken a second.
 
     Returns
     -------
@@ -137,6 +141,11 @@ def simulate_closed_loop(fmu_path, controller, *, t_end, method="LSODA", rtol=1e
             stack.callback(block.close)
             blocks.append(block)
         loop = _Loop(plant, blocks, input_names)
+        if progress:
+            bar = stack.enter_context(tqdm(
+                total=t_end, unit="s", file=sys.stderr, desc="simulating", delay=1.0, mininterval=0.5, leave=False,
+                bar_format="{l_bar}{bar}| {n:.0f}/{total:.0f} s simulated [{elapsed}<{remaining}]"))
+            loop.reached = lambda t: bar.update(max(0.0, min(t, t_end) - bar.n))
         z_start = np.concatenate([x_start] + [b.x0 for b in blocks])
         if atol is None:
             atol = rtol * np.concatenate([_state_nominals(plant)] + [np.ones(b.nx) for b in blocks])
@@ -171,6 +180,7 @@ class _Loop:
         self._input_refs = [plant.vr(n) for n in input_names]
         offsets = np.cumsum([self.nx] + [b.nx for b in blocks])
         self._slices = {b: slice(o - b.nx, o) for b, o in zip(blocks, offsets[1:])}
+        self.reached = None  # optional callable(t) told the time of every right-hand side (a progress bar)
 
     def _plant_values(self, t, z):
         self.plant.set_state(z[:self.nx], t=t)  # plant outputs do not depend on its inputs
@@ -203,6 +213,8 @@ class _Loop:
         return u, values
 
     def rhs(self, t, z, held):
+        if self.reached is not None:
+            self.reached(t)
         u, values = self.inputs(t, z, held)
         self.plant.set_refs(self._input_refs, [u[n] for n in self.input_names])
         self.plant.set_state(z[:self.nx], t=t)   # again: a callable controller may have probed other states

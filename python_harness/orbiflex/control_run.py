@@ -52,7 +52,7 @@ class ControlRun:
 
 def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, bandwidth=None, torque_max=None,
                 lqr_weights=(0.01, 0.01, 0.1), parameters=None, sample_time=None, rtol=1e-8, fmu_dir=None,
-                loop=None):
+                loop=None, progress=False):
     """Simulate ``config`` under the controller ``kind`` (or the loop file ``loop``) for ``orbits`` orbits.
 
     Parameters
@@ -84,6 +84,8 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
     loop : path-like, optional
         A loop file of controller FMUs and their connections (:func:`orbiflex.loop_blocks.load_loop`)
         instead of ``kind``.
+    progress : bool, optional
+        Show a progress bar on stderr once the run has taken a second.
 
     Returns
     -------
@@ -129,7 +131,7 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
     t_end = orbits * period
     record = tips + [POINTING_OUTPUT] * pointing
     result = simulate_closed_loop(plant, controller, t_end=t_end, parameters=parameters, record=record,
-                                  sample_time=sample_time, rtol=rtol)
+                                  sample_time=sample_time, rtol=rtol, progress=progress)
     if torques is None:   # a loop file: the plant inputs its controllers drive
         torques = [name for name, values in result["inputs"].items() if np.any(values != 0)] or ATTITUDE_INPUTS
     metrics = point_metrics(result, settling=("relative", 0.02), tips=tips,

@@ -3,7 +3,7 @@
 //                                     differentiated by nested dual numbers
 //   allocations CONFIG.json           heap allocations per evaluation
 //   modes                             boundary conditions of the mode shapes
-//   bench CONFIG.json                 microseconds per evaluation of the core
+//   bench CONFIG.json [REPS]          microseconds per evaluation of the core (REPS evaluations, 20000)
 //   jacobian CONFIG.json [SAMPLES]    directional derivatives by automatic differentiation
 //                                     vs central differences and vs the Lagrangian's M
 //   tangent-bench CONFIG.json         microseconds and allocations per directional derivative
@@ -407,14 +407,13 @@ int allocationCheck(const Model& model) {
   return 0;
 }
 
-int benchmark(const Model& model) {
+int benchmark(const Model& model, int reps) {
   std::mt19937 rng(11);
   Data data(model);
   VectorXd q, qd;
   Inputs in;
   double t;
   randomState(model, rng, q, qd, in, t);
-  const int reps = 20000;
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < reps; ++i) evaluate(model, data, t + 1e-3 * i, q, qd, in);
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / reps;
@@ -636,7 +635,7 @@ int main(int argc, char** argv) {
     const Model model(readSpacecraft(argv[2]));
     if (what == "lagrangian") return check::lagrangianCheck(model, argc > 3 ? std::atoi(argv[3]) : 3);
     if (what == "allocations") return check::allocationCheck(model);
-    if (what == "bench") return check::benchmark(model);
+    if (what == "bench") return check::benchmark(model, argc > 3 ? std::atoi(argv[3]) : 20000);
     if (what == "jacobian") return check::jacobianCheck(model, argc > 3 ? std::atoi(argv[3]) : 2);
     if (what == "tangent-bench") return check::tangentBenchmark(model);
   } catch (const std::exception& e) {
