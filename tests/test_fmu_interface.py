@@ -123,3 +123,22 @@ def test_instantiation_with_a_bad_spacecraft_fails_cleanly(tree_fmu, tmp_path):
             dst.writestr(item, data)
     with pytest.raises(SimulationError, match=re.escape("boom.parent names no body (got nowhere)")):
         PlantFunction(bad)   # fmi2Instantiate returns NULL; its logged message becomes the error
+
+
+def test_the_benchmark_reference_oscillator_is_an_fmu_of_x_dd_equal_minus_omega_squared_x(tmp_path):
+    """The trivial FMU of ``python -m orbiflex.benchmark``: a valid 2-state FMU through the same
+    FMI layer, whose derivatives are (v, -omega^2 x) at the state the importer sets."""
+    from orbiflex.benchmark import MeInstance, build_oscillator_fmu
+
+    fmu = build_oscillator_fmu(tmp_path / "oscillator.fmu", omega=2.5)
+    assert validate_fmu(str(fmu)) == []
+    instance = MeInstance(fmu)
+    try:
+        assert instance.nx == 2 and list(instance.x0) == [1.0, 0.0]
+        x = (ctypes.c_double * 2)(0.3, -0.7)
+        dx = (ctypes.c_double * 2)()
+        instance.fmu.setContinuousStates(x, 2)
+        instance.fmu.getDerivatives(dx, 2)
+        assert list(dx) == [-0.7, -2.5 ** 2 * 0.3]
+    finally:
+        instance.close()

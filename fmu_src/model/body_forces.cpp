@@ -28,29 +28,32 @@ template <class S> void bodyMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
 }
 
 // Kane's projection of the body mass matrix on the body's active columns,
-// MJ = Mk JLa and MJJ = JLa^T Mk JLa, by the 3-row blocks of JLa = [V; W; Z]
+// MJ = Mk JL and MJJ = JL^T Mk JL, by the 3-row blocks of JL = [V; W; Z]
 // (origin velocity, angular velocity, deformation rates): every product over
 // the 6 rigid rows has a fixed inner dimension of 3.
 template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
   const int nz = bm.shapeCount();
-  const auto V = b.JLa.template topRows<3>();
-  const auto W = b.JLa.template middleRows<3>(3);
-  const Mat3<S> Mvv = b.Mk.template block<3, 3>(0, 0), Mvw = b.Mk.template block<3, 3>(0, 3);
+  const auto V = b.JL.template topRows<3>();
+  const auto W = b.JL.template middleRows<3>(3);
+  const Mat3<S> Mvw = b.Mk.template block<3, 3>(0, 3);  // the first block is m E
   const Mat3<S> Mwv = b.Mk.template block<3, 3>(3, 0), Mww = b.Mk.template block<3, 3>(3, 3);
   auto top = b.MJ.template topRows<3>();
   auto middle = b.MJ.template middleRows<3>(3);
-  top.noalias() = Mvv.lazyProduct(V) + Mvw.lazyProduct(W);
+  top.noalias() = bm.mass() * V + Mvw.lazyProduct(W);
   middle.noalias() = Mwv.lazyProduct(V) + Mww.lazyProduct(W);
   if (nz > 0) {
-    const auto Z = b.JLa.bottomRows(nz);
+    const auto Z = b.JL.bottomRows(nz);
     const auto Mvz = b.Mk.block(0, 6, 3, nz), Mwz = b.Mk.block(3, 6, 3, nz);
     top.noalias() += Mvz.lazyProduct(Z);
     middle.noalias() += Mwz.lazyProduct(Z);
     b.MJ.bottomRows(nz).noalias() = Mvz.transpose().lazyProduct(V) + Mwz.transpose().lazyProduct(W) +
                                     b.Mk.bottomRightCorner(nz, nz).lazyProduct(Z);
   }
-  b.MJJ.noalias() = V.transpose().lazyProduct(top) + W.transpose().lazyProduct(middle);
-  if (nz > 0) b.MJJ.noalias() += b.JLa.bottomRows(nz).transpose().lazyProduct(b.MJ.bottomRows(nz));
+  // MJJ is symmetric: its upper triangle, then the mirror.
+  auto upper = b.MJJ.template triangularView<Eigen::Upper>();
+  upper = V.transpose().lazyProduct(top) + W.transpose().lazyProduct(middle);
+  if (nz > 0) upper += b.JL.bottomRows(nz).transpose().lazyProduct(b.MJ.bottomRows(nz));
+  b.MJJ.template triangularView<Eigen::StrictlyLower>() = b.MJJ.transpose();
 }
 
 // Kane's generalized force of body k, local frame (V, Omega, zeta rows):

@@ -9,7 +9,7 @@
 namespace orbiflex {
 
 template <class S> void bodyMassMatrix(const BodyModel& bm, BodyStateT<S>& b);
-// MJ = Mk JLa and MJJ = JLa^T Mk JLa (Kane's projection on the body's active columns).
+// MJ = Mk JL and MJJ = JL^T Mk JL (Kane's projection on the body's active columns).
 template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b);
 template <class S>
 Eigen::Matrix<S, 3, 1> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Eigen::Matrix<S, 3, 1>& l,

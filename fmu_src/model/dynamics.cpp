@@ -17,19 +17,18 @@ template <class S> DataT<S>::DataT(const Model& model)
     const BodyModel& bm = model.body(k);
     const int nk = bm.modeCount(), nz = bm.shapeCount();
     BodyStateT<S>& b = body[k];
-    b.JV = MatrixX<S>::Zero(3, nc);
-    b.JW = MatrixX<S>::Zero(3, nc);
+    const int na = static_cast<int>(model.activeColumns(k).size());
+    b.JV = MatrixX<S>::Zero(3, na);
+    b.JW = MatrixX<S>::Zero(3, na);
     b.P.assign(nz, Mat3<S>::Zero());
     b.zeta = b.zetaDot = b.zetaAcc0 = VectorX<S>::Zero(nz);
-    b.JL = MatrixX<S>::Zero(6 + nz, nc);
-    b.JL.block(6, model.offset(k), nk, nk).setIdentity();  // eta_dot_k is its own partial velocity
+    b.JL = MatrixX<S>::Zero(6 + nz, na);
+    if (nk > 0) b.JL.block(6, model.activePosition(k, model.offset(k)), nk, nk).setIdentity();  // eta_dot_k: its own
     if (bm.deploying()) {
       b.integrals = bm.integrals();
-      b.JL(6 + bm.deployFirstColumn(), model.deployColumn(k)) = 1.0;  // the e_x field moves at l_dot
+      b.JL(6 + bm.deployFirstColumn(), model.activePosition(k, model.deployColumn(k))) = 1.0;  // e_x moves at l_dot
     }
     b.Mk = MatrixX<S>::Zero(6 + nz, 6 + nz);
-    const int na = static_cast<int>(model.activeColumns(k).size());
-    b.JLa = MatrixX<S>::Zero(6 + nz, na);
     b.MJ = MatrixX<S>::Zero(6 + nz, na);
     b.MJJ = MatrixX<S>::Zero(na, na);
     b.JF = VectorX<S>::Zero(na);
@@ -144,7 +143,6 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     // Kane projection on the columns the body's motion depends on.
     const std::vector<int>& cols = model.activeColumns(k);
     const int na = static_cast<int>(cols.size());
-    for (int c = 0; c < na; ++c) b.JLa.col(c) = b.JL.col(cols[c]);
     projectMassMatrix(bm, b);
     // Momenta of the body (local): linear, and angular about its origin.
     Eigen::Matrix<S, 6, 1> p = Eigen::Matrix<S, 6, 1>::Zero();
@@ -153,7 +151,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     d.linearMomentum += linear;
     d.angularMomentum += b.o.cross(linear) + b.C * p.template tail<3>();
     d.cmAccel0 += bodyForce(bm, b, d.l, d.cm, d.orbit.muOverR3);
-    b.JF.noalias() = b.JLa.transpose() * b.force;
+    b.JF.noalias() = b.JL.transpose() * b.force;
     // deployment_model: thesis_appendage: Eq. (4.6)'s (m'/m) dT/dq_dot per deploying body, with the body's
     // own generalized momenta (J^T M_k J q_dot) and m its deployed mass, so m'/m = l_dot / l.
     const double ownMassRate = thesisAppendageRate(model, k, b);

@@ -36,7 +36,7 @@ template <class T> struct BodyStateT {
   using Matrix3 = Eigen::Matrix<T, 3, 3>;
   Matrix3 C;                // body frame -> F_c
   Vector3 o;                // frame origin relative to O_c
-  MatrixX<T> JV, JW;        // 3 x (n+1): partial velocities of the origin and angular velocity
+  MatrixX<T> JV, JW;        // 3 x na: partial velocities of the origin and angular velocity (na below)
   Vector3 V, W;             // inertial velocity of the origin, inertial angular velocity
   Vector3 A0, alpha0;       // their accelerations with q_dd = theta_dd = 0
   Vector3 S;                // local ∫ u dm, u = rho + Phi eta
@@ -46,11 +46,12 @@ template <class T> struct BodyStateT {
   ShapeIntegrals integrals;  // current shape integrals of a deploying body
   double length = 0, lengthRate = 0;  // current length of a deploying body and its rate
   Vector3 sun;              // local direction cosines of the sun (Eq. 2.8)
-  MatrixX<T> JL;            // (6+nz) x (n+P): local partial velocities (V, Omega, zeta_dot)
-  MatrixX<T> JLa;           // JL restricted to Model::activeColumns (the rest is zero)
-  MatrixX<T> Mk, MJ;        // body mass matrix (local) and Mk * JLa
-  MatrixX<T> MJJ;           // JLa^T Mk JLa
-  VectorX<T> JF;            // JLa^T force
+  // Partial velocities are stored on the na columns of Model::activeColumns
+  // of the body (the others are zero).
+  MatrixX<T> JL;            // (6+nz) x na: local partial velocities (V, Omega, zeta_dot)
+  MatrixX<T> Mk, MJ;        // body mass matrix (local) and Mk * JL
+  MatrixX<T> MJJ;           // JL^T Mk JL
+  VectorX<T> JF;            // JL^T force
   VectorX<T> force;         // (6+n_k): gravity-gradient force minus velocity-dependent inertia force
   T elasticEnergy = 0;      // Eq. (2.40) of the body
 };

@@ -31,7 +31,7 @@ template <class S> void thermalAmplitudes(const BodyModel& bm, BodyStateT<S>& b)
 // e_x moves at l_d, G_r at l_d eta_r / l (partial velocity eta_r / l in the
 // length column); the acceleration adds 2 (l_d/l) eta_d_r G_r + (l_d/l)^2 eta_r H_r.
 template <class S> void deploymentRates(const Model& model, int k, const BodyModel& bm, BodyStateT<S>& b) {
-  const int n = bm.modeCount(), e = bm.deployFirstColumn(), col = model.deployColumn(k);
+  const int n = bm.modeCount(), e = bm.deployFirstColumn(), col = model.activePosition(k, model.deployColumn(k));
   const double rate = b.lengthRate / b.length;
   b.zetaDot(e) = b.lengthRate;
   for (int r = 0; r < n; ++r) {
@@ -71,7 +71,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       b.JV.setZero();
       b.JW.setZero();
       b.JW.template leftCols<3>() = E;
-      b.JW.col(n) = E.col(0);  // theta_d acts like pitch_d
+      b.JW.col(model.activePosition(k, n)) = E.col(0);  // theta_d acts like pitch_d
       b.V.setZero();
       b.W = E * betaDot;
       b.A0.setZero();
@@ -94,18 +94,23 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       const Vector3 omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0)) +
                                   G * (j.attachRotation * p.zetaAcc0);
       const Vector3 jointVel = p.C * (j.attachDisplacement * p.zetaDot);
-      const auto Jzeta = p.JL.bottomRows(np);
+      const Matrix3 CG = p.C * G;
 
       b.C = p.C * RzRy * Rx * j.rigidOrientation;
       b.o = p.o + x;
-      b.JV = p.JV;
-      b.JV.row(0) += x(2) * p.JW.row(1) - x(1) * p.JW.row(2);  // - [x]x JW_p
-      b.JV.row(1) += x(0) * p.JW.row(2) - x(2) * p.JW.row(0);
-      b.JV.row(2) += x(1) * p.JW.row(0) - x(0) * p.JW.row(1);
-      b.JW = p.JW;
-      if (np > 0) {
-        b.JV.noalias() += (p.C * j.attachDisplacement).lazyProduct(Jzeta);
-        b.JW.noalias() += (p.C * G * j.attachRotation).lazyProduct(Jzeta);
+      // Column by column of the parent's active columns (the body's others are zero but its own slew):
+      // JV = JV_p + JW_p x x + C_p Phi_p(a) Jzeta_p,  JW = JW_p + C_p G Theta_p(a) Jzeta_p.
+      const std::vector<int>& position = model.parentPositions(k);
+      for (std::size_t c = 0; c < position.size(); ++c) {
+        const Vector3 w = p.JW.col(c);
+        Vector3 v = p.JV.col(c) + w.cross(x), wk = w;
+        if (np > 0) {
+          const auto Jzeta = p.JL.col(c).tail(np);
+          v.noalias() += p.C * (j.attachDisplacement * Jzeta);
+          wk.noalias() += CG * (j.attachRotation * Jzeta);
+        }
+        b.JV.col(position[c]) = v;
+        b.JW.col(position[c]) = wk;
       }
       b.V = p.V + p.W.cross(x) + jointVel;
       b.W = p.W + p.C * omegaF;
@@ -117,7 +122,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
         const int axis = model.spacecraft().bodies[k].slew.axis;
         b.C = b.C * rotAxis(axis, d.slewAngle(col - n - 1));
         const Vector3 e = b.C.col(axis);
-        b.JW.col(col) += e;
+        b.JW.col(model.activePosition(k, col)) += e;
         b.alpha0 += b.W.cross(e * d.qdExt(col));
         b.W += e * d.qdExt(col);
       }

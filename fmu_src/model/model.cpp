@@ -57,6 +57,9 @@ Model::Model(const Spacecraft& spacecraft) : spacecraft_(spacecraft), orbit_(spa
     }
     std::sort(cols.begin(), cols.end());
   }
+  parentPositions_.resize(nb);
+  for (int k = 1; k < nb; ++k)
+    for (int c : active_[spacecraft_.bodies[k].parent]) parentPositions_[k].push_back(activePosition(k, c));
   joints_.resize(nb);
   for (int k = 1; k < nb; ++k) {
     const BodySpec& b = spacecraft_.bodies[k];
@@ -82,6 +85,11 @@ Model::Model(const Spacecraft& spacecraft) : spacecraft_(spacecraft), orbit_(spa
     cm0_ += bodies_[k].mass() * o[k] + C[k] * bodies_[k].S0();
   }
   cm0_ /= totalMass_;
+}
+
+int Model::activePosition(int k, int column) const {
+  const std::vector<int>& cols = active_[k];
+  return static_cast<int>(std::lower_bound(cols.begin(), cols.end(), column) - cols.begin());
 }
 
 Eigen::VectorXd Model::initialState() const {

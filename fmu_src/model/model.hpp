@@ -37,6 +37,11 @@ class Model {
   // Columns of (q, prescribed) on which body k's velocities can depend: the
   // attitude, theta, and the modal and slew columns of k and its ancestors.
   const std::vector<int>& activeColumns(int k) const { return active_[k]; }
+  // Position of `column` in activeColumns(k) (it must be there).
+  int activePosition(int k, int column) const;
+  // For each of the parent's active columns, its position in activeColumns(k)
+  // (a body moves with all of its parent's columns, and with its own).
+  const std::vector<int>& parentPositions(int k) const { return parentPositions_[k]; }
   int bodyCount() const { return static_cast<int>(bodies_.size()); }
   const BodyModel& body(int k) const { return bodies_[k]; }
   const Joint& joint(int k) const { return joints_[k]; }
@@ -56,7 +61,7 @@ class Model {
   std::vector<Joint> joints_;
   std::vector<int> offset_, order_, slewColumn_, slewBodies_, deployColumn_, deployBodies_;
   std::vector<SlewProfile> slews_;
-  std::vector<std::vector<int>> active_;
+  std::vector<std::vector<int>> active_, parentPositions_;
   int n_ = 3;
   double totalMass_ = 0;
   Eigen::Vector3d cm0_ = Eigen::Vector3d::Zero();
