@@ -72,6 +72,18 @@ def test_thermal_and_slewing_equations_match_the_differentiated_lagrangian(tmp_p
     assert row["allocations_per_evaluation"] == 0
 
 
+def test_a_slew_in_progress_matches_the_differentiated_lagrangian_evaluation_after_evaluation(tmp_path):
+    """Every sample (t in [3000, 6000] s) inside the slew, with its rate and acceleration nonzero, and the
+    samples evaluated one after another on one workspace: nothing of one evaluation leaks into the next."""
+    def slewing(d):
+        body(d, "lower_link")["slew"] = {"axis": "z", "profile": "sine_ramp", "angle": 60.0, "duration": 3000.0,
+                                         "start": 3000.0}
+
+    config = write_variant(tmp_path, "slewing_now", "chan_mss", slewing)
+    for row in check_tool("lagrangian", str(normalized_json(config, tmp_path)), "4"):
+        assert row["ok"] and row["mass_error"] < 1e-9 and row["force_error"] < 1e-9, row
+
+
 def test_jacobi_integral_changes_by_the_work_of_the_slew(tmp_path):
     def slewing(d):
         body(d, "lower_link")["slew"] = {"axis": "y", "profile": "sine_ramp", "angle": 120.0, "duration": 600.0,

@@ -122,7 +122,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
         const int axis = model.spacecraft().bodies[k].slew.axis;
         b.C = b.C * rotAxis(axis, d.slewAngle(col - n - 1));
         const Vector3 e = b.C.col(axis);
-        b.JW.col(model.activePosition(k, col)) += e;
+        b.JW.col(model.activePosition(k, col)) = e;  // a column of the body's own, not of its parent's
         b.alpha0 += b.W.cross(e * d.qdExt(col));
         b.W += e * d.qdExt(col);
       }
