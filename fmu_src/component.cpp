@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "controller.hpp"
+#include "oscillator.hpp"
 #include "plant.hpp"
 
 namespace orbiflex {
@@ -15,6 +16,7 @@ void Component::check(const Variable& v, double value) const {
 
 std::unique_ptr<Component> makeComponent(const std::string& directory) {
   if (std::ifstream(directory + "controller.json")) return makeController(directory);
+  if (std::ifstream(directory + "oscillator.json")) return makeOscillator(directory);
   return std::make_unique<Plant>(readSpacecraft(directory + "spacecraft.json"));
 }
 

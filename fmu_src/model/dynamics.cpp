@@ -17,19 +17,18 @@ template <class S> DataT<S>::DataT(const Model& model)
     const BodyModel& bm = model.body(k);
     const int nk = bm.modeCount(), nz = bm.shapeCount();
     BodyStateT<S>& b = body[k];
-    b.JV = MatrixX<S>::Zero(3, nc);
-    b.JW = MatrixX<S>::Zero(3, nc);
+    const int na = static_cast<int>(model.activeColumns(k).size());
+    b.JV = MatrixX<S>::Zero(3, na);
+    b.JW = MatrixX<S>::Zero(3, na);
     b.P.assign(nz, Mat3<S>::Zero());
     b.zeta = b.zetaDot = b.zetaAcc0 = VectorX<S>::Zero(nz);
-    b.JL = MatrixX<S>::Zero(6 + nz, nc);
-    b.JL.block(6, model.offset(k), nk, nk).setIdentity();  // eta_dot_k is its own partial velocity
+    b.JL = MatrixX<S>::Zero(6 + nz, na);
+    if (nk > 0) b.JL.block(6, model.activePosition(k, model.offset(k)), nk, nk).setIdentity();  // eta_dot_k: its own
     if (bm.deploying()) {
       b.integrals = bm.integrals();
-      b.JL(6 + bm.deployFirstColumn(), model.deployColumn(k)) = 1.0;  // the e_x field moves at l_dot
+      b.JL(6 + bm.deployFirstColumn(), model.activePosition(k, model.deployColumn(k))) = 1.0;  // e_x moves at l_dot
     }
     b.Mk = MatrixX<S>::Zero(6 + nz, 6 + nz);
-    const int na = static_cast<int>(model.activeColumns(k).size());
-    b.JLa = MatrixX<S>::Zero(6 + nz, na);
     b.MJ = MatrixX<S>::Zero(6 + nz, na);
     b.MJJ = MatrixX<S>::Zero(na, na);
     b.JF = VectorX<S>::Zero(na);
@@ -82,30 +81,36 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   using Vector3 = Vec3<S>;
   using Matrix3 = Mat3<S>;
   const int n = model.coordinateCount(), np = model.prescribedCount();
-  d.t = t;
+  if (t != d.t) {
+    d.t = t;
+    d.orbit = model.orbit().at(t);
+    d.sunOrbit = sunInOrbitFrame(model.spacecraft().orbit, d.orbit.theta);
+    // Prescribed motion: theta and the slew angles with their rates and accelerations.
+    d.qdExt(n) = d.orbit.thetaDot;
+    d.prescribedAcc(0) = d.orbit.thetaDDot;
+    for (std::size_t s = 0; s < model.slewBodies().size(); ++s) {
+      const SlewProfile& slew = model.slew(model.slewBodies()[s]);
+      d.slewAngle(s) = slew.angle(t);
+      d.qdExt(n + 1 + s) = slew.rate(t);
+      d.prescribedAcc(1 + s) = slew.acceleration(t);
+    }
+    for (int k : model.deployBodies()) {
+      const BodyModel& bm = model.body(k);
+      BodyStateT<S>& b = d.body[k];
+      const int col = model.deployColumn(k);
+      b.length = bm.deployStartLength() + bm.deployProfile().angle(t);
+      b.lengthRate = bm.deployProfile().rate(t);
+      d.qdExt(col) = b.lengthRate;
+      d.prescribedAcc(col - n) = bm.deployProfile().acceleration(t);
+      bm.integralsAt(b.length, b.integrals);
+    }
+  }
   d.attitude = q.template head<3>();
-  d.orbit = model.orbit().at(t);
-  // Prescribed motion: theta and the slew angles with their rates and accelerations.
   d.qdExt.head(n) = qd;
-  d.qdExt(n) = d.orbit.thetaDot;
-  d.prescribedAcc(0) = d.orbit.thetaDDot;
-  for (std::size_t s = 0; s < model.slewBodies().size(); ++s) {
-    const SlewProfile& slew = model.slew(model.slewBodies()[s]);
-    d.slewAngle(s) = slew.angle(t);
-    d.qdExt(n + 1 + s) = slew.rate(t);
-    d.prescribedAcc(1 + s) = slew.acceleration(t);
-  }
-  for (int k : model.deployBodies()) {
-    const BodyModel& bm = model.body(k);
-    BodyStateT<S>& b = d.body[k];
-    const int col = model.deployColumn(k);
-    b.length = bm.deployStartLength() + bm.deployProfile().angle(t);
-    b.lengthRate = bm.deployProfile().rate(t);
-    d.qdExt(col) = b.lengthRate;
-    d.prescribedAcc(col - n) = bm.deployProfile().acceleration(t);
-    bm.integralsAt(b.length, b.integrals);
-  }
-  d.sun = attitudeMatrix(q(0), q(1), q(2)).transpose() * sunInOrbitFrame(model.spacecraft().orbit, d.orbit.theta);
+  d.attitudeMatrix = attitudeMatrix(q(0), q(1), q(2));
+  d.E = eulerRateMatrix(q(1), q(2));
+  d.Edot = eulerRateMatrixDot(q(1), q(2), qd(1), qd(2));
+  d.sun = d.attitudeMatrix.transpose() * d.sunOrbit;
   frameKinematics(model, d, q, qd);
 
   // Instantaneous centre of mass (Eq. 2.11) and the second moments about it.
@@ -122,7 +127,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
               b.C * b.N * b.C.transpose();
   }
   d.inertiaSys = d.Nsys.trace() * Matrix3::Identity() - d.Nsys;  // Eq. (2.36)
-  d.l = localVertical(q(0), q(1), q(2));
+  d.l = d.attitudeMatrix.row(1).transpose();  // Eq. (2.39): the local vertical Y_s in F_c
 
   d.massExt.setZero();
   d.momentum.setZero();
@@ -138,17 +143,15 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     // Kane projection on the columns the body's motion depends on.
     const std::vector<int>& cols = model.activeColumns(k);
     const int na = static_cast<int>(cols.size());
-    for (int c = 0; c < na; ++c) b.JLa.col(c) = b.JL.col(cols[c]);
-    b.MJ.noalias() = b.Mk * b.JLa;
+    projectMassMatrix(bm, b);
     // Momenta of the body (local): linear, and angular about its origin.
     Eigen::Matrix<S, 6, 1> p = Eigen::Matrix<S, 6, 1>::Zero();
     for (int c = 0; c < na; ++c) p += b.MJ.col(c).template head<6>() * d.qdExt(cols[c]);
     const Vector3 linear = b.C * p.template head<3>();
     d.linearMomentum += linear;
     d.angularMomentum += b.o.cross(linear) + b.C * p.template tail<3>();
-    b.MJJ.noalias() = b.JLa.transpose() * b.MJ;
     d.cmAccel0 += bodyForce(bm, b, d.l, d.cm, d.orbit.muOverR3);
-    b.JF.noalias() = b.JLa.transpose() * b.force;
+    b.JF.noalias() = b.JL.transpose() * b.force;
     // deployment_model: thesis_appendage: Eq. (4.6)'s (m'/m) dT/dq_dot per deploying body, with the body's
     // own generalized momenta (J^T M_k J q_dot) and m its deployed mass, so m'/m = l_dot / l.
     const double ownMassRate = thesisAppendageRate(model, k, b);
@@ -162,16 +165,16 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     d.potentialElastic += b.elasticEnergy;
   }
   // Angular momentum about the centre of mass, in F_s components.
-  d.angularMomentum = attitudeMatrix(q(0), q(1), q(2)) * (d.angularMomentum - d.cm.cross(d.linearMomentum));
+  d.angularMomentum = d.attitudeMatrix * (d.angularMomentum - d.cm.cross(d.linearMomentum));
   // Kinetic energy relative to the moving centre of mass: subtract the motion
   // of C^f (DESIGN §4.2), i.e. a point mass -M at the centre of mass.
-  d.massExt.noalias() -= (1.0 / M) * d.momentum.transpose() * d.momentum;
+  d.massExt.noalias() -= (1.0 / M) * d.momentum.transpose().lazyProduct(d.momentum);
   d.forceExt.noalias() += (1.0 / M) * d.momentum.transpose() * d.cmAccel0;
 
   // Applied forces: control torques.
   d.rhs = d.forceExt.head(n);
   d.rhs.noalias() -= d.massExt.topRightCorner(n, np) * d.prescribedAcc;
-  const Matrix3 E = eulerRateMatrix(q(1), q(2));
+  const Matrix3& E = d.E;
   d.rhs.template head<3>() += inputs.generalizedTorque + E.transpose() * inputs.bodyTorque;
 
   d.scratchExt.noalias() = d.massExt * d.qdExt;  // generalized momenta dT/dq_dot (and of the prescribed motion)
@@ -217,7 +220,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   d.potentialGravity = 0.5 * d.orbit.muOverR3 * (d.Nsys.trace() - 3.0 * d.l.dot(d.Nsys * d.l));
   // Eq. (3.11) and its rate.
   d.omegaLib = E * qd.template head<3>();
-  d.omegaLibDot = E * d.qdd.template head<3>() + eulerRateMatrixDot(q(1), q(2), qd(1), qd(2)) * qd.template head<3>();
+  d.omegaLibDot = E * d.qdd.template head<3>() + d.Edot * qd.template head<3>();
   return finiteValues(d.qdd) && std::isfinite(scalarValue(d.kinetic));
 }
 

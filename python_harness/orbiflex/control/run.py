@@ -53,7 +53,7 @@ class ControlRun:
 
 def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, bandwidth=None, torque_max=None,
                 lqr_weights=(0.01, 0.01, 0.1), parameters=None, sample_time=None, rtol=1e-8, fmu_dir=None,
-                loop=None, export_ssp=None):
+                loop=None, export_ssp=None, progress=False):
     """Simulate ``config`` under the controller ``kind`` (or the loop file ``loop``) for ``orbits`` orbits.
 
     Parameters
@@ -88,6 +88,8 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
     export_ssp : path-like, optional
         Also write the loop of controller FMUs as an SSP 1.0 archive (:func:`orbiflex.control.ssp.export_ssp`),
         with the plant parameters and the run's length as its default experiment.
+    progress : bool, optional
+        Show a progress bar on stderr once the run has taken a second.
 
     Returns
     -------
@@ -138,7 +140,7 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
     if export_ssp is not None:   # before the run: a refused loop costs no simulation
         write_ssp(plant, controller, export_ssp, parameters=parameters, stop_time=t_end, record=record)
     result = simulate_closed_loop(plant, controller, t_end=t_end, parameters=parameters, record=record,
-                                  sample_time=sample_time, rtol=rtol)
+                                  sample_time=sample_time, rtol=rtol, progress=progress)
     if torques is None:   # a loop file: the plant inputs its controllers drive
         torques = [name for name, values in result["inputs"].items() if np.any(values != 0)] or ATTITUDE_INPUTS
     metrics = point_metrics(result, settling=("relative", 0.02), tips=tips,

@@ -121,7 +121,6 @@ def build_fmu(config_path: str | os.PathLike | Spacecraft, output: str | os.Path
     cfg = spacecraft.to_core()
     output = Path(output) if output else REPO / "build" / "fmus" / f"{source.stem}.fmu"
     output.parent.mkdir(parents=True, exist_ok=True)
-    library = core_binary("orbiflex.so")
     with tempfile.TemporaryDirectory() as tmp:
         resources = Path(tmp)
         write_normalized_json(cfg, resources / "spacecraft.json")
@@ -137,20 +136,37 @@ def build_fmu(config_path: str | os.PathLike | Spacecraft, output: str | os.Path
         except BuildError as error:
             what = f"{source}" + (f" ({controller['type']} controller)" if controller is not None else "")
             raise BuildError(f"{what}: {error}") from None
-        partial = output.with_suffix(".fmu.partial")
-        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
-            z.writestr("modelDescription.xml", xml)
-            binaries = BINARY_DIRECTORY[fmi_version]
-            z.write(library, f"{binaries['linux']}/{identifier}.so")
-            if windows is not None:
-                z.write(windows, f"{binaries['windows']}/{identifier}.dll")
+        extra = {source.name: spacecraft.to_yaml().encode() if isinstance(config_path, Spacecraft)
+                 else source.read_bytes()}
+        package_fmu(resources, xml, output, model_identifier=identifier, fmi_version=fmi_version, sources=sources,
+                    units=units, windows=windows, extra_resources=extra)
+    return output
+
+
+def package_fmu(resources: Path, xml: str, output: Path, *, model_identifier: str, fmi_version: int = 2,
+                sources: dict | None = None, units: list[str] = (), windows: Path | None = None,
+                extra_resources: dict | None = None) -> Path:
+    """Zip modelDescription.xml, the core library for Linux (and ``windows``, the cross-compiled one),
+    named after ``model_identifier``, ``sources`` (``{path in sources/: file}``, with the build
+    description of ``units``) and ``resources`` (plus ``extra_resources``, ``{name: bytes}``) into
+    ``output``, replacing it only once complete."""
+    from . import source_fmu
+
+    partial = output.with_suffix(".fmu.partial")
+    binaries = BINARY_DIRECTORY[fmi_version]
+    with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("modelDescription.xml", xml)
+        z.write(core_binary("orbiflex.so"), f"{binaries['linux']}/{model_identifier}.so")
+        if windows is not None:
+            z.write(windows, f"{binaries['windows']}/{model_identifier}.dll")
+        if sources:
             for name, path in sources.items():
                 z.write(path, "sources/" + name)
-            z.writestr("sources/buildDescription.xml", source_fmu.build_description(identifier, units))
-            z.writestr("sources/README.txt", source_fmu.readme(identifier))
-            for resource in sorted(resources.iterdir()):
-                z.write(resource, "resources/" + resource.name)
-            z.writestr("resources/" + source.name, spacecraft.to_yaml() if isinstance(config_path, Spacecraft)
-                       else source.read_bytes())
-        partial.replace(output)
+            z.writestr("sources/buildDescription.xml", source_fmu.build_description(model_identifier, units))
+            z.writestr("sources/README.txt", source_fmu.readme(model_identifier))
+        for resource in sorted(resources.iterdir()):
+            z.write(resource, "resources/" + resource.name)
+        for name, data in (extra_resources or {}).items():
+            z.writestr("resources/" + name, data)
+    partial.replace(output)
     return output
