@@ -16,21 +16,11 @@ from pathlib import Path
 
 from ..config import Spacecraft, write_normalized_json
 from ..errors import BuildError
-
-#: The repository root (python_harness/orbiflex/build.py -> repo).
-REPO = Path(__file__).resolve().parents[3]
-#: Where CMake builds the core; ``ORBIFLEX_CORE_DIR`` overrides it.
-CORE_DIR = Path(os.environ.get("ORBIFLEX_CORE_DIR", REPO / "build" / "core"))
+from . import source_fmu
+from .paths import CORE_DIR, REPO, fmi_headers
 
 sys.path.insert(0, str(REPO))
 from model_description.generate import render  # noqa: E402  (repository module)
-
-
-def fmi_headers() -> Path:
-    """Directory of the FMI 2.0 headers that fmpy ships."""
-    import fmpy
-
-    return Path(fmpy.__file__).parent / "c-code"
 
 
 def build_core(*, jobs: int = 2, quiet: bool = True) -> Path:
@@ -82,9 +72,7 @@ def model_identifier(cfg: dict, controller: dict | None = None) -> str:
 
 def generation_tool(windows: bool) -> str:
     """The modelDescription's generationTool: orbiflex, and the Co-Simulation solver each binary carries."""
-    from .source_fmu import SOLVER
-
-    return (f"orbiflex; Co-Simulation solver {SOLVER}: the Linux binary links Debian's libsundials-dev, "
+    return (f"orbiflex; Co-Simulation solver {source_fmu.SOLVER}: the Linux binary links Debian's libsundials-dev, "
             + ("the Windows binary and " if windows else "") + "sources/ compile its C sources (sources/sundials_src)")
 
 
@@ -112,8 +100,6 @@ def build_fmu(config_path: str | os.PathLike | Spacecraft, output: str | os.Path
         The written FMU. An existing file is replaced only once the new FMU
         is complete, so a failed build leaves it intact.
     """
-    from . import source_fmu   # (it imports this module)
-
     if fmi_version not in BINARY_DIRECTORY:
         raise BuildError(f"FMI version must be 2 or 3 (got {fmi_version!r})")
     spacecraft = config_path if isinstance(config_path, Spacecraft) else Spacecraft.from_yaml(config_path)
@@ -150,8 +136,6 @@ def package_fmu(resources: Path, xml: str, output: Path, *, model_identifier: st
     named after ``model_identifier``, ``sources`` (``{path in sources/: file}``, with the build
     description of ``units``) and ``resources`` (plus ``extra_resources``, ``{name: bytes}``) into
     ``output``, replacing it only once complete."""
-    from . import source_fmu
-
     partial = output.with_suffix(".fmu.partial")
     binaries = BINARY_DIRECTORY[fmi_version]
     with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:

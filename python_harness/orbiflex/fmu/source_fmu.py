@@ -24,7 +24,7 @@ import xml.etree.ElementTree as ET
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from .build import REPO, fmi_headers
+from .paths import REPO, fmi_headers
 from ..errors import BuildError
 
 #: CVODE's C subset laid out as in sources/ (build.sh extracts it from Debian's sundials source package).
