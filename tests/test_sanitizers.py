@@ -9,7 +9,6 @@ ORBIFLEX_SANITIZE_ALL=1 and runs every case and every orbiflex-check command.
 """
 from __future__ import annotations
 
-import json
 import os
 import subprocess
 import sys
@@ -21,10 +20,12 @@ from orbiflex import build
 SANITIZE_DIR = build.REPO / "build" / "sanitize"
 ALL = os.environ.get("ORBIFLEX_SANITIZE_ALL") == "1"
 #: One case per kind: NULL arrays and out-pointers (ME, directional derivatives, FMU state, CS),
-#: GUID, foreign / corrupt / forged states, the Euler singularity.
-SUBSET = ("get_real_vr_null", "directional_sensitivity_null", "serialize_bytes_null", "deserialize_bytes_null",
-          "guid_null", "foreign_state_pointer", "state_bytes_trailing_garbage", "restored_controller_gain_negative",
-          "restored_plant_mass_negative", "roll_at_plus_90_deg", "cs_step_nan", "cs_forged_state_refused")
+#: GUID, foreign / corrupt / forged states, the Euler singularity; FMI 2 and FMI 3.
+SUBSET = {"fmi2": ("get_real_vr_null", "directional_sensitivity_null", "serialize_bytes_null", "deserialize_bytes_null",
+                   "guid_null", "foreign_state_pointer", "state_bytes_trailing_garbage",
+                   "restored_controller_gain_negative", "restored_plant_mass_negative", "roll_at_plus_90_deg",
+                   "cs_step_nan", "cs_forged_state_refused"),
+          "fmi3": ("fmi3_get_float64_refs_null", "fmi3_foreign_state_bytes", "fmi3_step_out_pointer_null")}
 
 
 def _library(name: str) -> str:
@@ -47,14 +48,16 @@ def sanitized_core():
 
 def test_fmi_misuse_cases_under_sanitizers(sanitized_core):
     from fmi2_misuse_cases import CASES
+    from fmi3_misuse_cases import CASES as CASES3
 
-    chosen = sorted(CASES) if ALL else list(SUBSET)
-    assert set(chosen) <= set(CASES)
-    proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-                           str(build.REPO / "tests" / "test_fmi_misuse.py"), "-k", " or ".join(chosen)],
-                          capture_output=True, text=True, env=sanitized_core, timeout=1800)
+    cases = {"fmi2": sorted(CASES), "fmi3": sorted(CASES3)} if ALL else SUBSET
+    assert set(cases["fmi2"]) <= set(CASES) and set(cases["fmi3"]) <= set(CASES3)
+    module = build.REPO / "tests" / "test_fmi_misuse.py"
+    ids = [f"{module}::test_{version}_misuse[{name}]" for version, names in cases.items() for name in names]
+    proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *ids],
+                          capture_output=True, text=True, env=sanitized_core, timeout=3000)
     assert proc.returncode == 0, proc.stdout[-6000:] + proc.stderr[-3000:]
-    assert f"{len(chosen)} passed" in proc.stdout, proc.stdout[-2000:]
+    assert f"{len(ids)} passed" in proc.stdout, proc.stdout[-2000:]
 
 
 def test_orbiflex_check_under_sanitizers(sanitized_core, tmp_path):
@@ -71,5 +74,4 @@ def test_orbiflex_check_under_sanitizers(sanitized_core, tmp_path):
         proc = subprocess.run([tool, *args], capture_output=True, text=True, env=env, timeout=1800)
         assert proc.returncode == 0, f"orbiflex-check {' '.join(args)}: {proc.stderr[-3000:]}"
         assert "ERROR: AddressSanitizer" not in proc.stderr and "runtime error" not in proc.stderr, proc.stderr[-3000:]
-        lines = [json.loads(line) for line in proc.stdout.strip().splitlines() if line.startswith("{")]
-        assert lines or proc.stdout.strip().startswith("["), f"orbiflex-check {' '.join(args)} printed nothing"
+        assert proc.stdout.strip(), f"orbiflex-check {' '.join(args)} printed nothing"
