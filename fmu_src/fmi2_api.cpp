@@ -523,7 +523,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     CoSimulation& cs = cosimulation(inst, "fmi2DoStep");
     requireMode(inst, "fmi2DoStep", {Mode::StepComplete});
     const double t = cs.time(), h = communicationStepSize;
-    checkStep(t, currentCommunicationPoint, h, inst.stopTime);
+    checkStep(t, currentCommunicationPoint, h, inst.stopTime, "fmi2SetupExperiment");
     try {
       cs.doStep(currentCommunicationPoint + h - t);  // lands on the master's communication point
     } catch (const StepFailed& e) {

@@ -657,7 +657,7 @@ fmi3Status fmi3DoStep(fmi3Instance c, fmi3Float64 currentCommunicationPoint, fmi
     requirePointer(earlyReturn, "earlyReturn");
     requirePointer(lastSuccessfulTime, "lastSuccessfulTime");
     const double t = cs.time(), h = communicationStepSize;
-    checkStep(t, currentCommunicationPoint, h, inst.stopTime);
+    checkStep(t, currentCommunicationPoint, h, inst.stopTime, "fmi3EnterInitializationMode");
     *eventHandlingNeeded = false;
     *terminateSimulation = false;
     *earlyReturn = false;

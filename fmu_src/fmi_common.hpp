@@ -102,8 +102,8 @@ inline void checkExperiment(bool toleranceDefined, double tolerance, double star
     throw FmiError("stopTime must be finite and >= startTime (got " + std::to_string(stopTime) + ")");
 }
 
-// A Co-Simulation step from the instance's time t by h, within the experiment's stop time.
-inline void checkStep(double t, double currentCommunicationPoint, double h, double stopTime) {
+// A Co-Simulation step from the instance's time t by h, within the stop time that `setBy` gave.
+inline void checkStep(double t, double currentCommunicationPoint, double h, double stopTime, const char* setBy) {
   const double tolerance = 1e-9 * std::max(1.0, std::abs(t));
   if (!(std::isfinite(h) && h > 0))
     throw FmiError("communicationStepSize must be > 0 and finite (got " + std::to_string(h) + ")");
@@ -112,7 +112,7 @@ inline void checkStep(double t, double currentCommunicationPoint, double h, doub
                    " s is not the instance's time " + std::to_string(t) + " s");
   if (t + h > stopTime + tolerance)
     throw FmiError("the step to " + std::to_string(t + h) + " s passes the stop time " + std::to_string(stopTime) +
-                   " s of the experiment");
+                   " s of " + setBy);
 }
 
 // The variables of a directional derivative: unknowns are derivatives, outputs or states, knowns
