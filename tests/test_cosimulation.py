@@ -118,16 +118,17 @@ def test_cli_simulates_through_either_interface(fmus, tmp_path, capsys):
 class Slave:
     """An FMU instantiated for Co-Simulation with fmpy's low-level API, keeping the FMU's messages."""
 
-    def __init__(self, fmu, *, name="cs", tolerance=RTOL, stop_time=None, parameters=None):
+    def __init__(self, fmu, *, name="cs", tolerance=RTOL, stop_time=None, parameters=None, logging=False):
         self.description = read_model_description(str(fmu))
         self.directory = extract(str(fmu))
         self.vrs = {v.name: v.valueReference for v in self.description.modelVariables}
         self.states = continuous_state_names(self.description)
-        self.messages = []
+        self.messages, self.log = [], []
         self.fmu = FMU2Slave(guid=self.description.guid, unzipDirectory=self.directory,
                              modelIdentifier=self.description.coSimulation.modelIdentifier, instanceName=name)
 
         def log(component, instance, status, category, message):
+            self.log.append(message.decode())
             if status >= fmi2Discard:
                 self.messages.append(message.decode())
 
@@ -135,7 +136,7 @@ class Slave:
         self.callbacks.logger = fmi2CallbackLoggerTYPE(log)
         self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        self.fmu.instantiate(callbacks=self.callbacks)
+        self.fmu.instantiate(callbacks=self.callbacks, loggingOn=logging)
         self.initialize(tolerance=tolerance, stop_time=stop_time, parameters=parameters)
         self.time = 0.0
 
@@ -182,6 +183,28 @@ def test_variable_communication_steps_match_model_exchange(fmus, references):
         assert slave.time == 200.0
     finally:
         slave.close()
+
+
+def test_solver_settings_are_parameters(fmus):
+    """solver.max_step bounds CVODE's internal steps; solver.tolerance applies when the experiment
+    defines no tolerance (the counters the FMU logs at fmi2Terminate)."""
+    def internal_steps(**kwargs):
+        slave = Slave(fmus["fel"], logging=True, **kwargs)
+        try:
+            slave.step(30.0)
+            slave.fmu.terminate()
+            counters = next(m for m in slave.log if m.startswith("Co-Simulation counters"))
+            return int(counters.split()[2]), slave.get(slave.states)
+        finally:
+            slave.close()
+
+    free, x_free = internal_steps(tolerance=None)
+    bounded, x_bounded = internal_steps(tolerance=None, parameters={"solver.max_step": 0.01})
+    assert free < 3000 <= bounded
+    tight, x_tight = internal_steps(tolerance=None, parameters={"solver.tolerance": 1e-11})
+    overruled, _ = internal_steps(tolerance=1e-6, parameters={"solver.tolerance": 1e-11})
+    assert overruled < free < tight
+    assert np.abs(x_free - x_tight).max() < 1e-6 and np.abs(x_bounded - x_tight).max() < 1e-6
 
 
 def test_fmu_state_get_set_and_serialize_continue_identically(fmus):
