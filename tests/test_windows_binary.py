@@ -56,7 +56,7 @@ def test_the_windows_binary_under_wine_gives_the_linux_states(fel, tmp_path, mod
     ME (classical Runge-Kutta at a fixed step, the FMU only evaluates derivatives): the same to
     round-off, 1e-12 of each state's size. CS (each binary's own CVODE, Debian's library against the
     sources compiled by mingw-w64, with different libm): the same trajectory to the issue's 1e-6 rad
-    and 1e-6 m (measured: 3e-12 rad, 3e-9 m, rates 3e-8 per second)."""
+    and 1e-6 m (measured: at most 5.4e-8, on stinger.Q1_rate in m/s)."""
     fmu, directory = fel
     guid, names, refs = state_references(fmu)
     loop = dict(guid=guid, mode=mode, step=step, steps=steps, references=refs)
