@@ -78,7 +78,7 @@ build_core() {
 # libstdc++ static) and packed into every FMU as binaries/win64/<modelIdentifier>.dll.
 build_windows_binary() {
   echo "== cross-compiling the Windows binary (build/win64/orbiflex.dll)"
-  python3 -m orbiflex.fmu.source_fmu "$(nproc)" >/dev/null
+  python3 -c 'import sys; from orbiflex.fmu.source_fmu import main; sys.exit(main(sys.argv[1:]))' "$(nproc)" >/dev/null
 }
 
 build_fmus() {

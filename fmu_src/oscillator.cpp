@@ -1,5 +1,7 @@
 #include "oscillator.hpp"
 
+#include "model/constants.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -8,7 +10,7 @@
 namespace orbiflex {
 
 HarmonicOscillator::HarmonicOscillator(double omega)
-    : Controller("oscillator", "Harmonic oscillator x_dd = -omega^2 x (benchmark reference)", 2 * M_PI / omega) {
+    : Controller("oscillator", "Harmonic oscillator x_dd = -omega^2 x (benchmark reference)", 2 * kPi / omega) {
   omega_ = addParameter("omega", "rad/s", "Angular frequency", omega);
   position_ = addState("x", "m", "Position", 1.0, 1.0);
   velocity_ = addState("v", "m/s", "Velocity", 1.0, 0.0);

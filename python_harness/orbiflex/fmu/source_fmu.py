@@ -11,7 +11,7 @@ Layout (``sources/`` is the one include directory)::
 
 The compilation units are every ``.c`` in ``sundials_src/`` and every ``.cpp`` at the top and in
 ``model/`` (:func:`compilation_units`). The Windows binary of every FMU is cross-compiled from this
-same tree once (``python -m orbiflex.fmu.source_fmu``, run by build.sh) and reused, as the Linux one is.
+same tree once (:func:`main`, run by build.sh) and reused, as the Linux one is.
 """
 from __future__ import annotations
 
@@ -186,7 +186,7 @@ def build_windows_binary(*, jobs: int = 2) -> Path:
 
 
 def main(argv: list[str]) -> int:
-    """``python -m orbiflex.fmu.source_fmu [JOBS]``: cross-compile the Windows binary (build.sh)."""
+    """Cross-compile the Windows binary with JOBS parallel compilations (``argv = [JOBS]``; build.sh)."""
     try:
         print(build_windows_binary(jobs=int(argv[0]) if argv else 2))
     except BuildError as error:
