@@ -70,6 +70,7 @@ BodyModel::BodyModel(const BodySpec& spec, bool central, bool thermal, bool stre
   switch (kind_) {
     case BodyKind::Beam: addBeamNodes(spec, stressFree); break;
     case BodyKind::Plate: addPlateNodes(spec, stressFree); break;
+    case BodyKind::Modal: addModalNodes(spec); break;
     default: addRigidNodes(spec); break;
   }
   formIntegrals();
@@ -78,7 +79,10 @@ BodyModel::BodyModel(const BodySpec& spec, bool central, bool thermal, bool stre
 
   // Modal damping: c_rr = 2 zeta sqrt(k_rr m_rr) on the diagonal.
   fixed_.C = Eigen::MatrixXd::Zero(n_, n_);
-  for (int r = 0; r < n_; ++r) fixed_.C(r, r) = 2.0 * damping_ * std::sqrt(fixed_.K(r, r) * fixed_.modalMass(r, r));
+  for (int r = 0; r < n_; ++r) {
+    const double zeta = kind_ == BodyKind::Modal ? fe_.damping[r] : damping_;
+    fixed_.C(r, r) = 2.0 * zeta * std::sqrt(fixed_.K(r, r) * fixed_.modalMass(r, r));
+  }
   if (deploying_) {
     formDeploymentMoments();
     integralsAt(deployFrom_, fixed_);
@@ -246,6 +250,52 @@ void BodyModel::addRigidNodes(const BodySpec& spec) {
   fixed_.K.resize(0, 0);
 }
 
+// FE nodes as material points. A node's rotary inertia J (about the node) is
+// carried by points at d = ±a e_k along the eigenvectors e_k of its second
+// moment N = tr(J)/2 E - J = Σ λ_k e_k e_k^T, with weights λ_k / (2 a^2), the
+// node keeping m - Σ λ_k / a^2 (a^2 = tr N / m, so that the node keeps none when
+// m > 0). Such a point moves by the node's translation plus its small rotation
+// θ × d, so every integral holds the rotary terms exactly, second order included:
+//   ∫ρρ^T += N,  ∫Φ_r ρ^T += [θ_r]× N,  ∫Φ_r Φ_s^T += [θ_r]× N [θ_s]×^T
+// (the last one's trace is θ_r^T J θ_s, the rotary modal mass). The modal
+// stiffness is k_r = ω_r² m_rr (the file's constrained modes are mass-orthogonal).
+void BodyModel::addModalNodes(const BodySpec& spec) {
+  fe_ = spec.modal;
+  for (std::size_t i = 0; i < fe_.nodes.size(); ++i) {
+    const Eigen::Vector3d& rho = fe_.nodes[i];
+    const Eigen::Matrix3Xd phi = fe_.shapes[i].topRows<3>(), theta = fe_.shapes[i].bottomRows<3>();
+    const double m = fe_.mass[i];
+    double centre = m;
+    if (!fe_.inertia.empty()) {
+      const Eigen::Matrix3d& J = fe_.inertia[i];
+      const Eigen::Matrix3d N = 0.5 * J.trace() * Eigen::Matrix3d::Identity() - J;
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(N);
+      const bool carried = m > 0 && N.trace() > 0;  // the points carry the node's whole mass
+      const double a2 = carried ? N.trace() / m : 1.0, a = std::sqrt(a2);
+      for (int k = 0; k < 3; ++k) {
+        const double lambda = eig.eigenvalues()(k);
+        if (lambda == 0.0) continue;
+        for (double sign : {1.0, -1.0}) {
+          const Eigen::Vector3d d = sign * a * eig.eigenvectors().col(k);
+          nodeMass_.push_back(0.5 * lambda / a2);
+          nodePos_.push_back(rho + d);
+          Eigen::Matrix3Xd shape = phi;
+          for (int r = 0; r < n_; ++r) shape.col(r) += theta.col(r).cross(d);
+          nodeShape_.push_back(shape);
+        }
+        centre -= lambda / a2;
+      }
+      if (carried) centre = 0.0;  // m - Σ λ_k m / tr N, exactly
+    }
+    if (centre == 0.0) continue;
+    nodeMass_.push_back(centre);
+    nodePos_.push_back(rho);
+    nodeShape_.push_back(phi);
+  }
+  fixed_.mass = 0;
+  for (double m : nodeMass_) fixed_.mass += m;
+}
+
 void BodyModel::formIntegrals() {
   const int ns = shapeCount();
   ShapeIntegrals& I = fixed_;
@@ -269,9 +319,26 @@ void BodyModel::formIntegrals() {
   I.modalMass.resize(ns, ns);
   for (int r = 0; r < ns; ++r)
     for (int s = 0; s < ns; ++s) I.modalMass(r, s) = Q(r, s).trace();
+  if (kind_ == BodyKind::Modal) {
+    I.K = Eigen::MatrixXd::Zero(ns, ns);
+    for (int r = 0; r < ns; ++r) {
+      const double omega = 2 * kPi * fe_.frequency[r];
+      I.K(r, r) = omega * omega * I.modalMass(r, r);
+    }
+  }
 }
 
+namespace {
+// The FE node at p (a modal body's shapes exist only at its nodes).
+int feNode(const ModalData& fe, const Eigen::Vector3d& p) {
+  const int i = fe.nodeAt(p);
+  if (i < 0) throw std::invalid_argument("a point of a modal body must be one of its nodes");
+  return i;
+}
+}  // namespace
+
 Eigen::Matrix3Xd BodyModel::displacementShape(const Eigen::Vector3d& p) const {
+  if (kind_ == BodyKind::Modal) return fe_.shapes[feNode(fe_, p)].topRows<3>();
   Eigen::Matrix3Xd phi = Eigen::Matrix3Xd::Zero(3, shapeCount());
   const double tau = 0.5 * thermalCoordinate(p(0)) * thermalCoordinate(p(0));
   for (int r = 0; r < nt_; ++r) phi(thermalAxis(r), n_ + r) = tau;
@@ -289,6 +356,8 @@ Eigen::Matrix3Xd BodyModel::displacementShape(const Eigen::Vector3d& p) const {
 }
 
 Eigen::Matrix3Xd BodyModel::rotationShape(const Eigen::Vector3d& p) const {
+  // A modal body: the node's small rotations, the role of Eq. (2.31b, c).
+  if (kind_ == BodyKind::Modal) return fe_.shapes[feNode(fe_, p)].bottomRows<3>();
   Eigen::Matrix3Xd th = Eigen::Matrix3Xd::Zero(3, shapeCount());
   // Eq. (2.31b): the thermal slope x/l* turns a child about Z (tau_y) and -Y (tau_z).
   for (int r = 0; r < nt_; ++r) th(thermalAxis(r) == 1 ? 2 : 1, n_ + r) = thermalAxis(r) == 1 ? p(0) : -p(0);
@@ -312,6 +381,12 @@ Eigen::Matrix3Xd BodyModel::rotationShape(const Eigen::Vector3d& p) const {
 }
 
 Eigen::Vector3d BodyModel::tipPoint() const {
+  if (kind_ == BodyKind::Modal) {  // the node farthest from the root
+    Eigen::Vector3d far = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& node : fe_.nodes)
+      if (node.norm() > far.norm()) far = node;
+    return far;
+  }
   return Eigen::Vector3d(central_ ? 0.5 * length_ : length_, 0, 0);
 }
 

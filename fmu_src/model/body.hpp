@@ -69,6 +69,9 @@ class BodyModel {
   const Eigen::Matrix3Xd& tipShape() const { return tipShape_; }
   const Eigen::Matrix3Xd& originShape() const { return originShape_; }
 
+  // FE node i of a modal body: its translation (rows 0-2) and rotation (rows 3-5) shapes.
+  const ModalData& feModel() const { return fe_; }
+
   // Material points (used to form the integrals; the slow test path sums over them),
   // at the full length.
   const std::vector<double>& nodeMass() const { return nodeMass_; }
@@ -94,6 +97,7 @@ class BodyModel {
   void addBeamNodes(const BodySpec& spec, bool stressFree);
   void addPlateNodes(const BodySpec& spec, bool stressFree);
   void addRigidNodes(const BodySpec& spec);
+  void addModalNodes(const BodySpec& spec);
   void formIntegrals();
   void formDeploymentMoments();
   Eigen::Matrix3Xd deploymentShapes(double xi, double y) const;  // e_x, G_r, H_r at (xi, y)
@@ -110,6 +114,7 @@ class BodyModel {
   std::vector<Eigen::Vector3d> nodePos_;
   std::vector<Eigen::Matrix3Xd> nodeShape_;
   ShapeIntegrals fixed_;
+  ModalData fe_;  // kind: modal, the FE nodes and their shapes
   Eigen::Matrix3Xd tipShape_, originShape_;
   // Deployment: moments per unit deployed mass over xi in [0, 1] (y across a plate),
   // and the stiffness parts that scale as l^-3, l^-1 and l^1 (at the full length).

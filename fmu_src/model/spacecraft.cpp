@@ -18,8 +18,19 @@ std::vector<std::string> BodySpec::coordinateNames() const {
   } else if (kind == BodyKind::Plate) {
     for (int s = 1; s <= modesS; ++s)
       for (int t = 1; t <= modesT; ++t) names.push_back("H" + std::to_string(s) + "_" + std::to_string(t));
+  } else if (kind == BodyKind::Modal) {
+    for (int r = 1; r <= modeCount(); ++r) names.push_back("E" + std::to_string(r));
   }
   return names;
+}
+
+int ModalData::nodeAt(const Eigen::Vector3d& p) const {
+  double extent = 1.0;
+  for (const Eigen::Vector3d& node : nodes) extent = std::max(extent, node.norm());
+  const double tolerance = 1e-6 * extent;  // m: a joint or the root given to about six digits
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    if ((nodes[i] - p).norm() <= tolerance) return static_cast<int>(i);
+  return -1;
 }
 
 namespace {
@@ -63,7 +74,40 @@ BodyKind kindFrom(const std::string& s, const std::string& where) {
   if (s == "point_mass") return BodyKind::PointMass;
   if (s == "beam") return BodyKind::Beam;
   if (s == "plate") return BodyKind::Plate;
-  throw std::invalid_argument(where + ".kind must be rigid, point_mass, beam or plate (got " + s + ")");
+  if (s == "modal") return BodyKind::Modal;
+  throw std::invalid_argument(where + ".kind must be rigid, point_mass, beam, plate or modal (got " + s + ")");
+}
+
+// The normalized modal block: nodes (n x 3), mass (n), inertia (n x 3 x 3 or null),
+// shapes (k x n x 6), frequency (k), damping (k), output_nodes.
+ModalData readModal(const json& jm, const std::string& where) {
+  ModalData m;
+  for (const json& node : member(jm, "nodes", where)) m.nodes.emplace_back(node.at(0), node.at(1), node.at(2));
+  const int n = static_cast<int>(m.nodes.size());
+  for (const json& mass : member(jm, "mass", where)) m.mass.push_back(mass.get<double>());
+  if (jm.contains("inertia") && !jm.at("inertia").is_null())
+    for (const json& J : jm.at("inertia")) {
+      Eigen::Matrix3d tensor;
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k) tensor(i, k) = J.at(i).at(k).get<double>();
+      m.inertia.push_back(tensor);
+    }
+  for (const json& f : member(jm, "frequency", where)) m.frequency.push_back(f.get<double>());
+  for (const json& z : member(jm, "damping", where)) m.damping.push_back(z.get<double>());
+  const json& shapes = member(jm, "shapes", where);
+  const int k = static_cast<int>(m.frequency.size());
+  if (static_cast<int>(shapes.size()) != k || static_cast<int>(m.mass.size()) != n ||
+      static_cast<int>(m.damping.size()) != k || (!m.inertia.empty() && static_cast<int>(m.inertia.size()) != n))
+    throw std::invalid_argument(where + ": the sizes of nodes, mass, inertia, shapes, frequency and damping disagree");
+  m.shapes.assign(n, Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, k));
+  for (int r = 0; r < k; ++r) {
+    if (static_cast<int>(shapes.at(r).size()) != n) throw std::invalid_argument(where + ".shapes must be k x n x 6");
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < 6; ++c) m.shapes[i](c, r) = shapes.at(r).at(i).at(c).get<double>();
+  }
+  if (jm.contains("output_nodes"))
+    for (const json& i : jm.at("output_nodes")) m.outputNodes.push_back(i.get<int>());
+  return m;
 }
 
 BodySpec readBody(const json& jb, const json& all) {
@@ -126,10 +170,35 @@ BodySpec readBody(const json& jb, const json& all) {
     b.deploy.duration = number(d, "duration", w + ".deploy", 0);
     b.deploy.smooth = d.value("profile", std::string("constant_rate")) == "sine_ramp";
   }
+  if (b.kind == BodyKind::Modal) b.modal = readModal(member(jb, "modal", w), w + ".modal");
   if (jb.contains("initial") && jb.at("initial").is_object())
     for (auto it = jb.at("initial").begin(); it != jb.at("initial").end(); ++it)
       b.initial[it.key()] = it.value().get<double>();
   return b;
+}
+
+// The harness validated the file (naming it and the array); these are the core's own guards.
+void validateModal(const BodySpec& b, bool central) {
+  const std::string& n = b.name;
+  const ModalData& m = b.modal;
+  if (central) throw std::invalid_argument(n + ".kind: a modal body is an appendage (cantilevered at its origin)");
+  if (m.frequency.empty()) throw std::invalid_argument(n + ".modal must have at least one mode");
+  if (b.slew.active || b.deploy.active || b.thermalLength > 0)
+    throw std::invalid_argument(n + ": thermal, slew and deploy are not supported on a modal body");
+  for (std::size_t r = 0; r < m.frequency.size(); ++r) {
+    requirePositive(n + ".modal.frequency[" + std::to_string(r) + "]", m.frequency[r]);
+    if (r > 0 && m.frequency[r] < m.frequency[r - 1]) fail(n + ".modal.frequency", "sorted (non-decreasing)", m.frequency[r]);
+    if (!(m.damping[r] >= 0 && std::isfinite(m.damping[r]))) fail(n + ".damping", ">= 0", m.damping[r]);
+  }
+  for (std::size_t i = 0; i < m.nodes.size(); ++i) {
+    if (!(m.mass[i] >= 0 && std::isfinite(m.mass[i]))) fail(n + ".modal.mass[" + std::to_string(i) + "]", ">= 0", m.mass[i]);
+    if (!m.nodes[i].allFinite() || !m.shapes[i].allFinite() || (!m.inertia.empty() && !m.inertia[i].allFinite()))
+      throw std::invalid_argument(n + ".modal: node " + std::to_string(i) + " has a non-finite value");
+  }
+  if (m.nodeAt(Eigen::Vector3d::Zero()) < 0)
+    throw std::invalid_argument(n + ".modal.nodes: no node at the body origin, where the FE model is constrained");
+  for (int i : m.outputNodes)
+    if (i < 0 || i >= static_cast<int>(m.nodes.size())) fail(n + ".output_nodes", "node indices", i);
 }
 
 }  // namespace
@@ -186,6 +255,7 @@ void Spacecraft::validate() const {
         requireFinite(n + ".initial." + key, value);
       }
     }
+    if (b.kind == BodyKind::Modal) validateModal(b, k == 0);
     if (b.thermalLength < 0 || !std::isfinite(b.thermalLength)) fail(n + ".thermal.reference_length", "> 0", b.thermalLength);
     if (b.thermalLength > 0 && !b.flexible()) throw std::invalid_argument(n + ".thermal is not allowed on a rigid body");
     if (b.slew.active) {
@@ -211,6 +281,9 @@ void Spacecraft::validate() const {
     if (b.parent >= 0) {
       const BodySpec& p = bodies[b.parent];
       const double x = b.attach(0);
+      if (p.kind == BodyKind::Modal && p.modal.nodeAt(b.attach) < 0)
+        throw std::invalid_argument(n + ".attach must be a node of the modal body " + p.name +
+                                    " (a child joins an FE model at a node)");
       if (p.kind == BodyKind::Beam || p.kind == BodyKind::Plate) {
         const double lo = b.parent == 0 ? -0.5 * p.length : 0.0, hi = b.parent == 0 ? 0.5 * p.length : p.length;
         const double tol = 1e-9 * p.length;

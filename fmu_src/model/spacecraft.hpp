@@ -13,7 +13,22 @@
 
 namespace orbiflex {
 
-enum class BodyKind { Rigid, PointMass, Beam, Plate };
+enum class BodyKind { Rigid, PointMass, Beam, Plate, Modal };
+
+// A body from finite-element modal data (kind: modal), as the harness
+// normalized it: the FE model is cantilevered at the body origin (a node
+// there), each mode scaled so that its largest nodal translation is 1 m.
+struct ModalData {
+  std::vector<Eigen::Vector3d> nodes;            // m, body frame
+  std::vector<double> mass;                      // kg, lumped node masses
+  std::vector<Eigen::Matrix3d> inertia;          // kg m^2, node rotary inertias (empty: none)
+  std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> shapes;  // per node, 6 x k: translations, rotations
+  std::vector<double> frequency;                 // Hz, of the constrained structure
+  std::vector<double> damping;                   // modal damping ratio per mode
+  std::vector<int> outputNodes;                  // nodes whose displacement is an output
+  // The node at p within the tolerance of a joint on a modal parent; -1 if none.
+  int nodeAt(const Eigen::Vector3d& p) const;
+};
 
 struct BodySpec {
   std::string name;
@@ -40,12 +55,14 @@ struct BodySpec {
     double fromLength = 0, toLength = 0, start = 0, duration = 0;  // m, m, s, s
     bool smooth = false;               // sine ramp instead of the thesis's constant rate
   } deploy;
+  ModalData modal;                     // kind: modal
 
   bool flexible() const { return kind == BodyKind::Beam || kind == BodyKind::Plate; }
   int modeCount() const {
+    if (kind == BodyKind::Modal) return static_cast<int>(modal.frequency.size());
     return kind == BodyKind::Beam ? 2 * modesS : kind == BodyKind::Plate ? modesS * modesT : 0;
   }
-  std::vector<std::string> coordinateNames() const;  // P1..Pn, Q1..Qn | H1_1, H1_2, ...
+  std::vector<std::string> coordinateNames() const;  // P1..Pn, Q1..Qn | H1_1, H1_2, ... | E1..Ek
 };
 
 struct Spacecraft {

@@ -163,6 +163,11 @@ void VariableTable::addOutputs(const Model& model) {
     } else if (b.kind == BodyKind::Plate) {
       add(output(b.name + ".tip", "m", "Tip deflection of the plate's centre line y = 0 (Eq. 4.2a)", OutputKind::PlateTip, k));
     }
+    for (int node : b.modal.outputNodes)
+      for (int i = 0; i < 3; ++i)
+        add(output(b.name + ".node" + std::to_string(node) + "." + kAxis[i], "m",
+                   "Elastic displacement of FE node " + std::to_string(node) + " in the body's frame",
+                   OutputKind::NodeDisplacement, k, i, node));
   }
   for (int i = 0; i < 3; ++i)
     add(output(std::string("cm_shift.") + kAxis[i], "m", "Shift of the centre of mass C^f from C^i in F_c (Eq. 2.12b)",
@@ -201,7 +206,8 @@ void VariableTable::addParameters(const Model& model) {
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodySpec& b = model.spacecraft().bodies[k];
     const std::string& n = b.name;
-    add(param(n + ".mass", "kg", "Mass of " + n, ParameterField::Mass, k));
+    if (b.kind != BodyKind::Modal)  // a modal body's mass is its nodes'
+      add(param(n + ".mass", "kg", "Mass of " + n, ParameterField::Mass, k));
     if (b.kind == BodyKind::Rigid) {
       for (int p = 0; p < 6; ++p)
         add(param(n + ".inertia." + kInertiaNames[p], "kg.m2", "Inertia tensor entry about the body's cm", ParameterField::Inertia,
@@ -315,6 +321,13 @@ void VariableTable::addDependencies(const Model& model) {
           extraParams.clear();
           break;
         }
+        case OutputKind::NodeDisplacement: {
+          const ModalData& fe = model.body(v.index).feModel();
+          for (int r = 0; r < model.body(v.index).modeCount(); ++r)
+            if (fe.shapes[v.j](v.i, r) != 0.0) v.dependencies.push_back(firstState_ + model.offset(v.index) + r);
+          extraParams.clear();
+          break;
+        }
         case OutputKind::CentreOfMassShift:
         case OutputKind::SystemInertia: v.dependencies = thermal ? positions : modal; break;
         default: v.dependencies = allStates; break;
@@ -405,6 +418,10 @@ S outputValue(const Model& model, const DataT<S>& d, const VectorX<S>& x, const 
       const BodyModel& bm = model.body(v.index);
       const int row = v.output == OutputKind::TipY ? 1 : 2;
       return bm.tipShape().row(row).dot(d.body[v.index].zeta);
+    }
+    case OutputKind::NodeDisplacement: {
+      const BodyModel& bm = model.body(v.index);
+      return bm.feModel().shapes[v.j].row(v.i).dot(d.body[v.index].zeta.head(bm.modeCount()));
     }
     case OutputKind::CentreOfMassShift: return d.cm(v.i) - model.undeformedCentreOfMass()(v.i);
     case OutputKind::SystemInertia: return d.inertiaSys(v.i, v.j);

@@ -17,7 +17,7 @@ enum class Binding { Time, State, Derivative, Input, Output, Parameter };
 enum class OutputKind {
   TrueAnomaly, OrbitCount, AngularVelocity, AngularAcceleration, AngularAccelerationMicroG, TipY, TipZ, PlateTip,
   CentreAcceleration, CentreOfMassShift, SystemInertia, EnergyKinetic, EnergyPotential, EnergyJacobi,
-  SunCosine, SlewAngle, SlewTorque, SlewPower, Pointing, FltMass, FltForce, AngularMomentum, DeployLength
+  SunCosine, SlewAngle, SlewTorque, SlewPower, Pointing, FltMass, FltForce, AngularMomentum, DeployLength, NodeDisplacement
 };
 
 // Which field of the Spacecraft a parameter is.

@@ -3,11 +3,11 @@
 import json
 from pathlib import Path
 
-from .model import (BODY_KINDS, BODY_MODELS, FLEXIBLE_KINDS, Attitude, Beam, Deploy, Orbit, Plate, PointMass, Pointing,
+from .model import (BODY_KINDS, BODY_MODELS, FLEXIBLE_KINDS, Attitude, Beam, Deploy, Modal, Orbit, Plate, PointMass, Pointing,
                     Rigid, Slew, Spacecraft, Thermal, coordinate_names)
 from .reading import read_config_data
 
-__all__ = ["BODY_KINDS", "BODY_MODELS", "FLEXIBLE_KINDS", "Attitude", "Beam", "Deploy", "Orbit", "Plate", "PointMass",
+__all__ = ["BODY_KINDS", "BODY_MODELS", "FLEXIBLE_KINDS", "Attitude", "Beam", "Deploy", "Modal", "Orbit", "Plate", "PointMass",
            "Pointing", "Rigid", "Slew", "Spacecraft", "Thermal", "coordinate_names", "load_config", "normalize_config",
            "read_config_data", "write_normalized_json"]
 

@@ -13,12 +13,13 @@ a slew is Eq. (4.4) in time or a table splined with zero end rates (§4.4); a de
 """
 
 import math
+from pathlib import Path
 from typing import Annotated, ClassVar, Literal, Optional, Union, get_args
 
 import numpy as np
 import yaml
-from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, \
-    model_validator
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, PrivateAttr, ValidationError, \
+    ValidationInfo, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
 from ..errors import ConfigError
@@ -26,9 +27,10 @@ from .reading import configuration_error, parse_config_text, read_config_text
 from .fields import (Flag, Fraction, Name, NonNegative, Number, Positive, Text, Vector, check_choice, check_integer,
                      check_number, check_string, check_vector, choice_type, describe, invalid, nearest_hint,
                      number_type, zeros)
+from .modal_file import read_modal_file
 from .thermal import SOLAR_FLUX, beam_reference_length, plate_reference_length
 
-BODY_KINDS = ("rigid", "point_mass", "beam", "plate")
+BODY_KINDS = ("rigid", "point_mass", "beam", "plate", "modal")
 FLEXIBLE_KINDS = ("beam", "plate")
 _INERTIA_RELATIVE_TOLERANCE = 1e-9
 _GEOMETRY_TOLERANCE = 1e-9  # m: how far an attachment may sit off a beam axis or plate plane
@@ -44,7 +46,9 @@ _BODY_KEYS = ("name", "kind", "parent", "mass", "inertia", "cm", "attach", "orie
               "frequency", "EI", "D", "poisson", "modes", "damping", "initial", "thermal", "slew", "deploy")
 # A slew rotates a body relative to its parent and a deployment extends it out of it: the central body has neither.
 _FIRST_BODY_FORBIDDEN_KEYS = ("attach", "orientation", "slew", "deploy")
-_KIND_KEY_REASONS = {("point_mass", "slew"): "a point has no orientation to slew"}
+_KIND_KEY_REASONS = {("point_mass", "slew"): "a point has no orientation to slew",
+                     **{("modal", key): f"{key} is not supported on a modal (FE) body yet"
+                        for key in ("thermal", "slew", "deploy")}}
 
 
 class Block(BaseModel):
@@ -489,6 +493,8 @@ def coordinate_names(body):
     """Names of a normalized body's modal coordinates, in state order (``[]`` for a rigid body or point mass)."""
     if body["kind"] == "beam":
         return _beam_coordinates(*body["modes"])
+    if body["kind"] == "modal":
+        return [f"E{r}" for r in range(1, len(body["modal"]["frequency"]) + 1)]
     return _plate_coordinates(*body["modes"]) if body["kind"] == "plate" else []
 
 
@@ -545,7 +551,95 @@ class Plate(Flexible):
                 "modes": list(self.modes)}
 
 
-BODY_MODELS = {"rigid": Rigid, "point_mass": PointMass, "beam": Beam, "plate": Plate}
+def _modal_damping(value):
+    """One ratio for every mode, or a list of one per mode."""
+    if isinstance(value, (list, tuple)):
+        return [check_number(ratio, i, ge=0.0) for i, ratio in enumerate(value)]
+    return check_number(value, ge=0.0)
+
+
+def _node_indices(value):
+    if not isinstance(value, (list, tuple)):
+        raise invalid(f"must be a list of node indices (got {describe(value)})")
+    return [check_integer(index, i, minimum=0) for i, index in enumerate(value)]
+
+
+class Modal(Body):
+    """An appendage from finite-element modal data (:mod:`.modal_file`), cantilevered at its origin."""
+
+    kind: Literal["modal"]
+    mass: Positive = Field(None, description="not given: the sum of the file's node masses")
+    file: Text = Field(description="the .npz (or .json) modal data, relative to the configuration file")
+    modes: Annotated[Optional[int], Field(None, description="the first k modes of the file (default: all)", ge=1),
+                     BeforeValidator(lambda value: value if value is None else check_integer(value, minimum=1))]
+    damping: Annotated[Union[float, list[float]],
+                       Field(0.0, description="modal damping ratio: one value, or one per mode"),
+                       BeforeValidator(_modal_damping)]
+    output_nodes: Annotated[list[int], Field(default_factory=list, description="nodes whose elastic displacement "
+                                                                               "is an output <body>.node<i>.x/y/z"),
+                            BeforeValidator(_node_indices)]
+    initial: Annotated[dict[str, float], Field(default_factory=dict, description="modal coordinates E<r> at t = 0 "
+                                               "(m, the mode's largest nodal translation) and E<r>_rate (m/s)"),
+                       BeforeValidator(_initial_coordinates)]
+    _data: dict = PrivateAttr(default=None)
+
+    @classmethod
+    def _check_raw(cls, raw):
+        if "mass" in raw:
+            raise invalid(f"is not allowed on a modal body: its mass is the sum of the file's node masses "
+                          f"(got {describe(raw['mass'])})", "mass")
+
+    @field_validator("file", mode="after")
+    @classmethod
+    def _resolve(cls, value, info: ValidationInfo):
+        directory = (info.context or {}).get("directory", Path.cwd())
+        return str((Path(directory) / value).resolve())
+
+    @model_validator(mode="after")
+    def _modal_data(self):
+        try:
+            self._data = read_modal_file(self.file, self.modes)
+        except PydanticCustomError as error:
+            raise invalid(error.message(), *(error.context["at"] or ("file",))) from None
+        count = len(self._data["frequency"])
+        if isinstance(self.damping, list) and len(self.damping) != count:
+            raise invalid(f"must be one ratio or a list of {count} (one per mode) (got {len(self.damping)})",
+                          "damping")
+        nodes = len(self._data["nodes"])
+        for i, node in enumerate(self.output_nodes):
+            if node >= nodes:
+                raise invalid(f"must be a node of the file (0 .. {nodes - 1}) (got {node})", "output_nodes", i)
+        allowed = self.coordinates() + [f"{coordinate}_rate" for coordinate in self.coordinates()]
+        for key in self.initial:
+            if key not in allowed:
+                raise invalid(f"is not a valid key ({nearest_hint(key, allowed)}valid keys: {', '.join(allowed)}) "
+                              f"(got {key!r})", "initial", key)
+        return self
+
+    def node_of(self, point):
+        """Index of the node at ``point`` (within the core's tolerance), or None."""
+        nodes = self._data["nodes"]
+        tolerance = 1e-6 * max(1.0, float(np.linalg.norm(nodes, axis=1).max()))
+        distance = np.linalg.norm(nodes - np.asarray(point, dtype=float), axis=1)
+        return int(np.argmin(distance)) if distance.min() <= tolerance else None
+
+    def coordinates(self):
+        return [f"E{r}" for r in range(1, len(self._data["frequency"]) + 1)]
+
+    def to_core(self):
+        data = self._data
+        count = len(data["frequency"])
+        damping = self.damping if isinstance(self.damping, list) else count * [self.damping]
+        allowed = self.coordinates() + [f"{coordinate}_rate" for coordinate in self.coordinates()]
+        return {**super().to_core(), "mass": float(data["mass"].sum()),
+                "initial": {key: float(self.initial[key]) for key in allowed if key in self.initial},
+                "modal": {"nodes": data["nodes"].tolist(), "mass": data["mass"].tolist(),
+                          "inertia": None if data["inertia"] is None else data["inertia"].tolist(),
+                          "shapes": data["shapes"].tolist(), "frequency": data["frequency"].tolist(),
+                          "damping": damping, "output_nodes": list(self.output_nodes)}}
+
+
+BODY_MODELS = {"rigid": Rigid, "point_mass": PointMass, "beam": Beam, "plate": Plate, "modal": Modal}
 
 
 def _body_kind(raw):
@@ -560,7 +654,7 @@ def _body_kind(raw):
     return raw
 
 
-AnyBody = Annotated[Union[Rigid, PointMass, Beam, Plate], Field(discriminator="kind"), BeforeValidator(_body_kind)]
+AnyBody = Annotated[Union[Rigid, PointMass, Beam, Plate, Modal], Field(discriminator="kind"), BeforeValidator(_body_kind)]
 
 
 def _body_list(value):
@@ -621,8 +715,9 @@ class Spacecraft(Block):
 
     def _check_central_body(self):
         central = self.bodies[0]
-        if central.kind == "point_mass":
-            raise invalid(f"cannot be 'point_mass' for the central (first) body (got {central.kind!r})",
+        if central.kind in ("point_mass", "modal"):
+            reason = "" if central.kind == "point_mass" else ": a modal body is an appendage, cantilevered at its origin"
+            raise invalid(f"cannot be {central.kind!r} for the central (first) body{reason} (got {central.kind!r})",
                           "bodies", 0, "kind")
         if central.parent is not None:
             raise invalid(f"must be absent: the first body is the central body, the root of the tree "
@@ -669,6 +764,9 @@ class Spacecraft(Block):
         by_name = {body.name: body for body in self.bodies}
         for index, body in enumerate(self.bodies[1:], start=1):
             parent = by_name[body.parent]
+            if parent.kind == "modal" and parent.node_of(body.attach) is None:
+                raise invalid(f"must be a node of the modal body {parent.name!r}, where a child joins its FE model "
+                              f"(got {body.attach!r})", "bodies", index, "attach")
             if parent.kind not in FLEXIBLE_KINDS:
                 continue
             length = parent.length
@@ -715,8 +813,9 @@ class Spacecraft(Block):
         ConfigError
             Naming ``source``, the line (when ``text``, the file's text, is given), the field and the value.
         """
+        directory = Path(source).parent if source != "<dict>" else Path.cwd()
         try:
-            return cls.model_validate(raw)
+            return cls.model_validate(raw, context={"directory": directory})
         except ValidationError as error:
             raise configuration_error(error, raw=raw, source=source, text=text) from None
 

@@ -1,0 +1,283 @@
+"""Flexible bodies from finite-element modal data (``kind: modal``, issue 13).
+
+* the fast equations against the differentiated Lagrangian over the material points, for a general
+  3-D FE model with nodal rotary inertias and children at nodes (~1e-16), and no allocation;
+* the file's validation, each case naming the file and the array;
+* our own Euler-Bernoulli cantilever (configs/fe/make_modal.py) on a heavy hub: frequencies and a
+  libration + vibration trajectory converge to the analytic ``beam`` body's as the mesh is refined;
+* a grillage (plate-like grid) against the analytic ``plate`` body's beam-like modes;
+* a child at a node: its joint translation and rotation from the node's shapes, against the modal
+  mass it adds, M t_r.t_s + theta_r^T J theta_s.
+"""
+from __future__ import annotations
+
+import importlib.util
+import json
+
+import numpy as np
+import pytest
+import yaml
+from scipy.integrate import solve_ivp
+from scipy.linalg import eigh
+
+from orbiflex.config import Spacecraft
+from orbiflex.errors import ConfigError
+from orbiflex.fmu import PlantFunction
+from physics import REPO, check_tool, fmu_for, libration_frequencies, linearize, normalized_json
+
+_spec = importlib.util.spec_from_file_location("make_modal", REPO / "configs" / "fe" / "make_modal.py")
+make_modal = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(make_modal)
+
+CANTILEVER = [1.875104068712, 4.694091132974, 7.854757438238]
+HEAVY_HUB = {"name": "hub", "kind": "rigid", "mass": 1.0e7, "inertia": [[1.0e11, 0, 0], [0, 1.2e11, 0], [0, 0, 1.4e11]]}
+
+
+def random_fe_model(rng, nodes=9, modes=4):
+    """A general 3-D FE model: random nodes (root at the origin), masses, rotary inertias, and shapes made
+    mass-orthogonal by Gram-Schmidt in the modal mass of the nodes."""
+    positions = np.vstack([np.zeros(3), rng.normal(size=(nodes - 1, 3)) * [3.0, 1.0, 0.5]])
+    mass = rng.uniform(0.5, 2.0, nodes)
+    A = rng.normal(size=(nodes, 3, 3)) * 0.3
+    inertia = np.einsum("nij,nkj->nik", A, A)
+    shapes = rng.normal(size=(modes, nodes, 6))
+    shapes[:, 0] = 0.0
+    from orbiflex.config.modal_file import modal_mass
+    for r in range(modes):
+        for s in range(r):
+            m = modal_mass(shapes[[r, s]], mass, inertia)
+            shapes[r] -= m[0, 1] / m[1, 1] * shapes[s]
+    return {"nodes": positions, "mass": mass, "inertia": inertia, "shapes": shapes * 0.37,
+            "frequency": np.sort(rng.uniform(0.05, 2.0, modes))}
+
+
+def write_config(directory, bodies, name="modal_test", **top):
+    config = {"name": name, "orbit": {"period": 6000.0, "eccentricity": 0.1}, "bodies": bodies, **top}
+    path = directory / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(config), encoding="utf-8")
+    return path
+
+
+def test_fast_equations_match_the_lagrangian_with_a_general_fe_model(tmp_path):
+    data = random_fe_model(np.random.default_rng(7))
+    np.savez(tmp_path / "part.npz", **data)
+    bodies = [{"name": "hub", "kind": "rigid", "mass": 500.0, "inertia": [[300, 10, -5], [10, 400, 7], [-5, 7, 350]]},
+              {"name": "part", "kind": "modal", "parent": "hub", "attach": [0.3, 1.0, -0.2],
+               "orientation": [10.0, 20.0, 90.0], "file": "part.npz", "damping": [0.01, 0.0, 0.02, 0.005],
+               "output_nodes": [3], "initial": {"E1": 0.1, "E2_rate": 0.01}},
+              {"name": "box", "kind": "rigid", "parent": "part", "attach": data["nodes"][4].tolist(), "mass": 3.0,
+               "inertia": [[1, 0.1, 0], [0.1, 2, 0], [0, 0, 2.5]], "cm": [0.1, 0.2, 0.0]},
+              {"name": "lump", "kind": "point_mass", "parent": "part", "attach": data["nodes"][2].tolist(),
+               "mass": 1.0}]
+    config = write_config(tmp_path, bodies, initial={"pitch": 3.0, "roll": 2.0, "yaw": 1.0, "pitch_rate": 0.01})
+    path = normalized_json(config, tmp_path)
+    rows = check_tool("lagrangian", str(path), "3")
+    for row in rows:
+        assert row["ok"]
+        assert row["mass_error"] < 1e-14, row
+        assert row["force_error"] < 1e-14, row
+        assert row["min_scaled_eigenvalue"] > 0, row
+    (row,) = check_tool("allocations", str(path))
+    assert row["allocations_per_evaluation"] == 0
+
+
+def test_modal_body_variables(tmp_path):
+    data = make_modal.cantilever(length=20.0, mass=10.0, EI_y=4000.0, EI_z=9000.0, elements=8, modes=4)
+    np.savez(tmp_path / "boom.npz", **data)
+    config = write_config(tmp_path, [HEAVY_HUB, {"name": "boom", "kind": "modal", "parent": "hub", "file": "boom.npz",
+                                                 "output_nodes": [8], "initial": {"E1": 0.01}}])
+    with PlantFunction(fmu_for(config, tmp_path)) as plant:
+        names = set(plant.variables)
+        assert {"boom.E1", "boom.E4_rate", "boom.node8.x", "boom.node8.y", "boom.node8.z"} <= names
+        plant.set_state(np.array([plant.variables[n].start or 0.0 for n in plant.state_names]))
+        plant.state_derivatives()
+        # E1 = 0.01 is the first mode's largest nodal translation: the tip's, along Z (EI_y < EI_z).
+        y, z = plant.get(["boom.node8.y", "boom.node8.z"])
+        assert z == pytest.approx(0.01, rel=1e-12) and y == 0.0
+
+
+def _boom_config(directory, kind, *, elements=None, modes=3, name=None, hub=HEAVY_HUB, initial=None):
+    common = {"name": "boom", "parent": "hub", "attach": [0.0, 1.0, 0.0], "orientation": [0.0, 0.0, 90.0],
+              "damping": 0.0}
+    if kind == "beam":
+        body = {**common, "kind": "beam", "mass": 10.0, "length": 20.0, "EI": [4000.0, 9000.0], "modes": modes,
+                **({"initial": {"Q1": initial}} if initial else {})}
+    else:
+        data = make_modal.cantilever(length=20.0, mass=10.0, EI_y=4000.0, EI_z=9000.0, elements=elements,
+                                     modes=2 * modes)
+        np.savez(directory / f"boom{elements}.npz", **data)
+        body = {**common, "kind": "modal", "file": f"boom{elements}.npz", "output_nodes": [elements],
+                **({"initial": {"E1": initial}} if initial else {})}
+    return write_config(directory, [hub, body], name=name or f"{kind}{elements or ''}")
+
+
+def _frequencies(config, directory):
+    with PlantFunction(fmu_for(config, directory)) as plant:
+        got = libration_frequencies(linearize(plant, np.zeros(plant.nx)))
+    return got[got > 1e-3]
+
+
+def test_cantilever_frequencies_converge_to_the_beam_body(tmp_path):
+    exact = _frequencies(_boom_config(tmp_path, "beam"), tmp_path)
+    assert len(exact) == 6
+    errors = []
+    for elements in (5, 10, 20):
+        got = _frequencies(_boom_config(tmp_path, "modal", elements=elements), tmp_path)
+        errors.append(np.max(np.abs(got / exact - 1)))
+    # lumped-mass Hermite elements: O(h^2), the error falls about fourfold per halving
+    assert errors[0] > 3.5 * errors[1] > 3.5**2 * errors[2], errors
+    assert errors[2] < 8e-3, errors
+
+
+def _trajectory(config, directory, state_names, t_end):
+    with PlantFunction(fmu_for(config, directory)) as plant:
+        x0 = np.array([plant.variables[n].start or 0.0 for n in plant.state_names])
+        solution = solve_ivp(lambda t, x: plant.derivatives(x, t=t), (0.0, t_end), x0, method="DOP853",
+                             rtol=1e-10, atol=1e-12, dense_output=True)
+        times = np.linspace(0.0, t_end, 400)
+        index = [plant.state_names.index(n) for n in state_names]
+        return solution.sol(times)[index]
+
+
+def test_libration_and_vibration_converge_to_the_beam_body(tmp_path):
+    """A light hub (the boom's inertia about it is comparable), pitched and the boom deflected."""
+    hub = {"name": "hub", "kind": "rigid", "mass": 200.0, "inertia": [[900.0, 0, 0], [0, 800.0, 0], [0, 0, 1000.0]]}
+    top = {"pitch": 5.0, "pitch_rate": 0.05}
+    t_end = 40.0
+
+    def run(kind, elements=None):
+        config = _boom_config(tmp_path, kind, elements=elements, modes=2, hub=hub, initial=0.05)
+        raw = yaml.safe_load(config.read_text())
+        raw["initial"] = top
+        config.write_text(yaml.safe_dump(raw))
+        coordinate = "boom.Q1" if kind == "beam" else "boom.E1"
+        return _trajectory(config, tmp_path, ["pitch", coordinate], t_end)
+
+    reference = run("beam")
+    errors = []
+    for elements in (5, 10, 20):
+        got = run("modal", elements)
+        errors.append([np.max(np.abs(got[0] - reference[0])), np.max(np.abs(got[1] - reference[1]))])
+    errors = np.array(errors)
+    print("pitch and first-mode errors (rad, m) for 5, 10, 20 elements:", errors.tolist())
+    assert np.all(errors[0] > 3.0 * errors[1]) and np.all(errors[1] > 3.0 * errors[2]), errors
+    assert errors[2, 0] < 1e-3 * np.max(np.abs(reference[0])) * 10, errors
+
+
+def test_grillage_beam_like_modes_converge_to_the_plate_body(tmp_path):
+    plate = {"name": "panel", "parent": "hub", "attach": [0.0, -1.0, 0.0], "orientation": [0.0, 0.0, -90.0]}
+    analytic = {**plate, "kind": "plate", "mass": 10.0, "length": 8.0, "width": 2.0, "D": 500.0, "poisson": 0.0,
+                "modes": [2, 1]}
+    exact = _frequencies(write_config(tmp_path, [HEAVY_HUB, analytic], name="plate"), tmp_path)
+    assert len(exact) == 2
+    errors = []
+    for nx, ny in ((8, 2), (16, 2), (32, 2)):
+        data = make_modal.grillage(length=8.0, width=2.0, mass=10.0, D=500.0, poisson=0.0, nx=nx, ny=ny, modes=6)
+        np.savez(tmp_path / f"grid{nx}.npz", **data)
+        body = {**plate, "kind": "modal", "file": f"grid{nx}.npz"}
+        got = _frequencies(write_config(tmp_path, [HEAVY_HUB, body], name=f"grid{nx}"), tmp_path)
+        # the beam-like modes (psi_1 = 1 across the width): the grid's nearest frequencies
+        errors.append(max(np.min(np.abs(got / omega - 1)) for omega in exact))
+    print("grillage beam-like mode errors for 8, 16, 32 cells:", errors)
+    assert errors[0] > 3.0 * errors[1] > 9.0 * errors[2], errors
+    assert errors[2] < 2e-3, errors
+
+
+def test_child_at_a_node_adds_its_mass_and_rotary_inertia_through_the_node_shapes(tmp_path):
+    data = make_modal.cantilever(length=20.0, mass=10.0, EI_y=4000.0, EI_z=9000.0, elements=6, modes=12)
+    np.savez(tmp_path / "boom.npz", **data)
+    tip_mass, tip_inertia = 2.0, np.array([[30.0, 0.2, 0.1], [0.2, 40.0, 1.5], [0.1, 1.5, 25.0]])
+    node = 4
+    child = {"name": "box", "kind": "rigid", "parent": "boom", "attach": data["nodes"][node].tolist(),
+             "mass": tip_mass, "inertia": tip_inertia.tolist()}
+    boom = {"name": "boom", "kind": "modal", "parent": "hub", "file": "boom.npz"}
+    got = _frequencies(write_config(tmp_path, [HEAVY_HUB, boom, child], name="child"), tmp_path)
+    # The same from the node's 6-vector shapes in numpy: m + M t_r.t_s + theta_r^T J theta_s, k = omega^2 m_rr.
+    from orbiflex.config.modal_file import read_modal_file, modal_mass
+    scaled = read_modal_file(tmp_path / "boom.npz")
+    shapes = scaled["shapes"]
+    m = modal_mass(shapes, scaled["mass"], None)
+    t, theta = shapes[:, node, :3], shapes[:, node, 3:]
+    added = tip_mass * t @ t.T + theta @ tip_inertia @ theta.T
+    K = np.diag((2 * np.pi * scaled["frequency"]) ** 2 * np.diag(m))
+    expected = np.sqrt(eigh(K, m + added, eigvals_only=True))
+    assert np.max(np.abs(np.sort(got) / expected - 1)) < 1e-5, (got, expected)
+
+
+# --------------------------------------------------------------------------
+# Validation of the file
+
+
+def _validate(tmp_path, data, *, file="part.npz", **body):
+    if isinstance(data, dict):
+        np.savez(tmp_path / file, **data)
+    bodies = [{"name": "hub", "kind": "rigid", "mass": 100.0, "inertia": [[10, 0, 0], [0, 10, 0], [0, 0, 10]]},
+              {"name": "part", "kind": "modal", "parent": "hub", "file": file, **body}]
+    return Spacecraft.from_yaml(write_config(tmp_path, bodies))
+
+
+def _good():
+    return make_modal.cantilever(length=2.0, mass=1.0, EI_y=10.0, EI_z=20.0, elements=4, modes=4)
+
+
+@pytest.mark.parametrize("change, message", [
+    (lambda d: d.pop("shapes"), "array 'shapes' is missing"),
+    (lambda d: d.update(nodes=d["nodes"][:, :2]), "array 'nodes' must have shape (?, 3)"),
+    (lambda d: d.update(mass=d["mass"][:-1]), "array 'mass' must have shape (5,)"),
+    (lambda d: d.update(shapes=d["shapes"][:, :, :5]), "array 'shapes' must have shape (4, 5, 6)"),
+    (lambda d: d["shapes"].__setitem__((1, 2, 1), np.nan), "array 'shapes' has a non-finite value at [1, 2, 1]"),
+    (lambda d: d["mass"].__setitem__(2, -0.1), "array 'mass' must be >= 0 at every node (got -0.1 at node 2)"),
+    (lambda d: d["frequency"].__setitem__(0, 0.0), "array 'frequency' must be > 0"),
+    (lambda d: d.update(frequency=d["frequency"][::-1].copy()), "array 'frequency' must be sorted"),
+    (lambda d: d["shapes"].__setitem__(1, d["shapes"][1] + 0.1 * d["shapes"][0]), "is not mass-orthogonal"),
+    (lambda d: d.update(nodes=d["nodes"] + [0.1, 0.0, 0.0]), "must have a node at the body origin"),
+    (lambda d: d.update(mass_matrix=np.eye(30)), "array 'mass_matrix' (a consistent mass) is not supported"),
+    (lambda d: d.update(inertia=-np.ones((5, 3, 3))), "array 'inertia' must be positive semi-definite"),
+])
+def test_bad_modal_files_are_refused_naming_the_file_and_the_array(tmp_path, change, message):
+    data = _good()
+    change(data)
+    with pytest.raises(ConfigError) as error:
+        _validate(tmp_path, data)
+    text = str(error.value)
+    assert message in text and "part.npz" in text and "part.file" in text, text
+
+
+def test_modal_body_errors_name_the_field(tmp_path):
+    cases = [({"modes": 5}, "part.modes", "asks for 5 modes but"),
+             ({"damping": [0.01, 0.02]}, "part.damping", "a list of 4"),
+             ({"output_nodes": [9]}, "part.output_nodes[0]", "must be a node of the file (0 .. 4)"),
+             ({"initial": {"P1": 0.1}}, "part.initial.P1", "valid keys: E1"),
+             ({"mass": 3.0}, "part.mass", "sum of the file's node masses"),
+             ({"thermal": {"ratio": 1.0}}, "part.thermal", "not supported on a modal (FE) body"),
+             ({"slew": {"axis": "z", "angle": 10, "duration": 10}}, "part.slew", "not supported on a modal"),
+             ({}, "part.file", "cannot be read as modal data")]
+    for body, field, message in cases:
+        with pytest.raises(ConfigError) as error:
+            _validate(tmp_path, _good() if body else None, file="part.npz" if body else "missing.npz", **body)
+        assert field in str(error.value) and message in str(error.value), str(error.value)
+
+
+def test_modal_central_body_is_refused(tmp_path):
+    np.savez(tmp_path / "part.npz", **_good())
+    with pytest.raises(ConfigError, match="part.kind cannot be 'modal' for the central"):
+        Spacecraft.from_yaml(write_config(tmp_path, [{"name": "part", "kind": "modal", "file": "part.npz"}]))
+
+
+def test_child_off_the_nodes_is_refused(tmp_path):
+    np.savez(tmp_path / "part.npz", **_good())
+    bodies = [{"name": "hub", "kind": "rigid", "mass": 100.0, "inertia": [[10, 0, 0], [0, 10, 0], [0, 0, 10]]},
+              {"name": "part", "kind": "modal", "parent": "hub", "file": "part.npz"},
+              {"name": "lump", "kind": "point_mass", "parent": "part", "attach": [0.7, 0.0, 0.0], "mass": 1.0}]
+    with pytest.raises(ConfigError, match="must be a node of the modal body 'part'"):
+        Spacecraft.from_yaml(write_config(tmp_path, bodies))
+
+
+def test_json_modal_file_and_rescaling(tmp_path):
+    data = _good()
+    (tmp_path / "part.json").write_text(json.dumps({key: value.tolist() for key, value in data.items()}))
+    core = _validate(tmp_path, None, file="part.json").to_core()["bodies"][1]
+    shapes = np.array(core["modal"]["shapes"])
+    largest = np.linalg.norm(shapes[:, :, :3], axis=2).max(axis=1)
+    assert np.allclose(largest, 1.0, rtol=1e-14)
+    assert core["mass"] == pytest.approx(1.0)
