@@ -96,15 +96,15 @@ def test_modal_body_variables(tmp_path):
         assert z == pytest.approx(0.01, rel=1e-12) and y == 0.0
 
 
-def _boom_config(directory, kind, *, elements=None, modes=3, name=None, hub=HEAVY_HUB, initial=None):
+def _boom_config(directory, kind, *, elements=None, modes=3, name=None, hub=HEAVY_HUB, initial=None,
+                 generator=make_modal.cantilever):
     common = {"name": "boom", "parent": "hub", "attach": [0.0, 1.0, 0.0], "orientation": [0.0, 0.0, 90.0],
               "damping": 0.0}
     if kind == "beam":
         body = {**common, "kind": "beam", "mass": 10.0, "length": 20.0, "EI": [4000.0, 9000.0], "modes": modes,
                 **({"initial": {"Q1": initial}} if initial else {})}
     else:
-        data = make_modal.cantilever(length=20.0, mass=10.0, EI_y=4000.0, EI_z=9000.0, elements=elements,
-                                     modes=2 * modes)
+        data = generator(length=20.0, mass=10.0, EI_y=4000.0, EI_z=9000.0, elements=elements, modes=2 * modes)
         np.savez(directory / f"boom{elements}.npz", **data)
         body = {**common, "kind": "modal", "file": f"boom{elements}.npz", "output_nodes": [elements],
                 **({"initial": {"E1": initial}} if initial else {})}
@@ -117,13 +117,25 @@ def _frequencies(config, directory):
     return got[got > 1e-3]
 
 
-def test_cantilever_frequencies_converge_to_the_beam_body(tmp_path):
+def test_opensees_and_our_elements_give_the_same_modes():
+    kwargs = dict(length=20.0, mass=10.0, EI_y=4000.0, EI_z=9000.0, elements=10, modes=6)
+    ours, theirs = make_modal.cantilever(**kwargs), make_modal.opensees_cantilever(**kwargs)
+    assert np.allclose(theirs["frequency"], ours["frequency"], rtol=1e-7)
+    for a, b in zip(ours["shapes"], theirs["shapes"]):
+        a, b = a / a.flat[np.argmax(np.abs(a))], b / b.flat[np.argmax(np.abs(b))]
+        assert np.max(np.abs(a - b)) < 1e-7
+
+
+@pytest.mark.parametrize("generator", [make_modal.cantilever, make_modal.opensees_cantilever],
+                         ids=["own_elements", "opensees"])
+def test_cantilever_frequencies_converge_to_the_beam_body(tmp_path, generator):
     exact = _frequencies(_boom_config(tmp_path, "beam"), tmp_path)
     assert len(exact) == 6
     errors = []
     for elements in (5, 10, 20):
-        got = _frequencies(_boom_config(tmp_path, "modal", elements=elements), tmp_path)
+        got = _frequencies(_boom_config(tmp_path, "modal", elements=elements, generator=generator), tmp_path)
         errors.append(np.max(np.abs(got / exact - 1)))
+    print(f"{generator.__name__}: largest relative frequency error of 6 modes for 5, 10, 20 elements:", errors)
     # lumped-mass Hermite elements: O(h^2), the error falls about fourfold per halving
     assert errors[0] > 3.5 * errors[1] > 3.5**2 * errors[2], errors
     assert errors[2] < 8e-3, errors

@@ -76,6 +76,36 @@ def cantilever(*, length, mass, EI_y, EI_z, elements, modes):
             "frequency": np.array([f for f, _ in planes])}
 
 
+def opensees_cantilever(*, length, mass, EI_y, EI_z, elements, modes):
+    """The same cantilever from OpenSeesPy (an independent FE package): 3-D elasticBeamColumn elements
+    with lumped translational masses, its eigen analysis; the dict of :func:`cantilever`.
+
+    Local axes: x along the beam, y = global Y, z = global Z (vecxz = Z), so that I_z carries EI_z
+    (bending along Y) and I_y carries EI_y (along Z). Axial and torsional rigidities are made large:
+    only bending modes fall among the lowest.
+    """
+    import openseespy.opensees as ops
+
+    ops.wipe()
+    ops.model("basic", "-ndm", 3, "-ndf", 6)
+    n = elements + 1
+    lumped = np.full(n, mass / elements)
+    lumped[[0, -1]] *= 0.5
+    for i in range(n):
+        ops.node(i, i * length / elements, 0.0, 0.0)
+        ops.mass(i, lumped[i], lumped[i], lumped[i], 0.0, 0.0, 0.0)
+    ops.fix(0, 1, 1, 1, 1, 1, 1)
+    ops.geomTransf("Linear", 1, 0.0, 0.0, 1.0)
+    stiff = 1e6 * max(EI_y, EI_z)
+    for e in range(elements):  # A, E, G, J, I_y, I_z with E = G = 1
+        ops.element("elasticBeamColumn", e, e, e + 1, stiff, 1.0, 1.0, stiff, EI_y, EI_z, 1)
+    eigenvalues = ops.eigen("-fullGenLapack", modes)
+    shapes = np.array([[ops.nodeEigenvector(i, k + 1) for i in range(n)] for k in range(modes)])
+    ops.wipe()
+    return {"nodes": np.column_stack([np.linspace(0.0, length, n), np.zeros(n), np.zeros(n)]), "mass": lumped,
+            "shapes": shapes, "frequency": np.sqrt(eigenvalues) / (2 * math.pi)}
+
+
 def grillage(*, length, width, mass, D, poisson, nx, ny, modes):
     """A plate-like grid of nx x ny cells in the XY plane, clamped along x = 0, deflecting along Z.
 

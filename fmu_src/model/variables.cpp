@@ -92,7 +92,8 @@ void VariableTable::addStates(const Model& model) {
     for (std::size_t r = 0; r < coords.size(); ++r) {
       names.push_back(b.name + "." + coords[r]);
       units.push_back("m");
-      descriptions.push_back("Modal coordinate of " + b.name + " (unit tip displacement)");
+      descriptions.push_back("Modal coordinate of " + b.name + (b.kind == BodyKind::Modal ? " (the mode's largest nodal translation)"
+                                                                                       : " (unit tip displacement)"));
       nominal.push_back(kNominalModal);
       const double omega = bm.modalFrequency(r);
       rateNominal.push_back(kNominalModal * omega);
