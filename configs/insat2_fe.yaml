@@ -40,12 +40,12 @@ bodies:
     inertia: [[718.0, 0.0, 0.0], [0.0, 1960.0, 0.0], [0.0, 0.0, 1810.0]]
 
   - name: solar_array       # B_1, the cantilever plate as an FE grid: 0.2896 Hz (beam-like), 1.81 Hz
-    kind: modal             # (first torsion-like), 1.88 Hz (second bending), 5.05 Hz
+    kind: modal             # (first torsion-like), 1.88 Hz (second bending); the file's fourth, 5.05 Hz, is left out
     parent: main_body
     attach: [0.85, 0.0, 0.0]       # m: centre of the +X face; the grid's root node 0 is there
     orientation: [0.0, 0.0, 0.0]   # own X = +X_c, width along Y_c, deflects along Z_c
     file: fe/insat2_array.npz
-    modes: 4
+    modes: 3
     damping: 0.0
     output_nodes: [129, 126, 132]  # the tip's centre and its two corners (x = 9 m, y = 0, -w/2, +w/2)
 

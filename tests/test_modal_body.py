@@ -293,3 +293,16 @@ def test_json_modal_file_and_rescaling(tmp_path):
     largest = np.linalg.norm(shapes[:, :, :3], axis=2).max(axis=1)
     assert np.allclose(largest, 1.0, rtol=1e-14)
     assert core["mass"] == pytest.approx(1.0)
+
+
+def test_insat2_fe_array_is_what_the_script_writes():
+    shipped = np.load(REPO / "configs" / "fe" / "insat2_array.npz")
+    generated = make_modal.insat2_array()
+    assert sorted(shipped.files) == sorted(generated)
+    for key, value in generated.items():
+        assert np.array_equal(shipped[key], value), key
+    craft = Spacecraft.from_yaml(REPO / "configs" / "insat2_fe.yaml")
+    array = craft.body("solar_array").to_core()
+    assert array["mass"] == pytest.approx(60.0)
+    # the beam-like mode of the grid is the analytic plate's 0.29 Hz within the mesh error
+    assert array["modal"]["frequency"][0] == pytest.approx(0.29, rel=2e-3)
