@@ -50,7 +50,11 @@ class Component {
   virtual void setStates(const double x[]) = 0;
   virtual void getDerivatives(double dx[]) = 0;
 
-  // At a time event: apply what happens there and name the next one.
+  // solver.tolerance and solver.max_step, as set (model/variables.hpp).
+  virtual SolverSettings solverSettings() const = 0;
+
+  // At a time event: apply what happens there and name the next one. At any other time it
+  // changes nothing and names the next event after now.
   virtual EventUpdate newDiscreteStates() { return {}; }
 
   // d unknown = sum_j (d unknown / d known_j) seed_j, unknowns being
@@ -65,7 +69,8 @@ class Component {
 };
 
 // The component an FMU's resources describe: resources/controller.json makes
-// a controller (controllers/controller_factory.cpp), otherwise the spacecraft
+// a controller (controllers/controller_factory.cpp), resources/oscillator.json
+// the benchmark's reference oscillator (oscillator.hpp), otherwise the spacecraft
 // of resources/spacecraft.json. Throws with a message naming the problem.
 std::unique_ptr<Component> makeComponent(const std::string& resourceDirectory);
 

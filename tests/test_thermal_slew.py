@@ -72,13 +72,25 @@ def test_thermal_and_slewing_equations_match_the_differentiated_lagrangian(tmp_p
     assert row["allocations_per_evaluation"] == 0
 
 
+def test_a_slew_in_progress_matches_the_differentiated_lagrangian_evaluation_after_evaluation(tmp_path):
+    """Every sample (t in [3000, 6000] s) inside the slew, with its rate and acceleration nonzero, and the
+    samples evaluated one after another on one workspace: nothing of one evaluation leaks into the next."""
+    def slewing(d):
+        body(d, "lower_link")["slew"] = {"axis": "z", "profile": "sine_ramp", "angle": 60.0, "duration": 3000.0,
+                                         "start": 3000.0}
+
+    config = write_variant(tmp_path, "slewing_now", "chan_mss", slewing)
+    for row in check_tool("lagrangian", str(normalized_json(config, tmp_path)), "4"):
+        assert row["ok"] and row["mass_error"] < 1e-9 and row["force_error"] < 1e-9, row
+
+
 def test_jacobi_integral_changes_by_the_work_of_the_slew(tmp_path):
     def slewing(d):
         body(d, "lower_link")["slew"] = {"axis": "y", "profile": "sine_ramp", "angle": 120.0, "duration": 600.0,
                                          "start": 100.0}
 
     fmu = fmu_for(write_variant(tmp_path, "slewing", "chan_mss", slewing), tmp_path)
-    result = simulate_fmu(str(fmu), stop_time=1200.0, relative_tolerance=1e-12, output_interval=0.5,
+    result = simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=1200.0, relative_tolerance=1e-12, output_interval=0.5,
                           output=["energy.jacobi", "lower_link.slew_power", "lower_link.slew_angle"])
     work = cumulative_simpson(result["lower_link.slew_power"], x=result["time"], initial=0.0)
     change = result["energy.jacobi"] - result["energy.jacobi"][0]
@@ -107,7 +119,7 @@ def test_sun_direction_and_incidence_cosines(tmp_path):
             b.pop("initial", None)
 
     fmu = fmu_for(write_variant(tmp_path, "sun", "chan_mss", pointing_at_sun), tmp_path)
-    result = simulate_fmu(str(fmu), relative_tolerance=1e-10, output_interval=60.0,
+    result = simulate_fmu(str(fmu), fmi_type="ModelExchange", relative_tolerance=1e-10, output_interval=60.0,
                           output=["true_anomaly", "pitch", "station.sun.x", "station.sun.y", "station.sun.z"])
     rho, inc, omega = (np.radians(elements[k]) for k in ("ascending_node", "inclination", "perigee_argument"))
     for row in result[:: len(result) // 20]:

@@ -6,10 +6,10 @@
     orbiflex control CONFIG.yaml (--controller flt|qclc|qolc|pd|lqr | --loop LOOP.yaml) [--orbits N] [--kp-bar K --kv-bar K |
                      --kp K --kv K | --kd K] [--switch-on S] [--bandwidth W] [--torque-max T]
                      [--lqr-weights DEG DEG/S N.M] [--set NAME=VALUE ...] [--sample-time S]
-                     [--output FILE.csv] [--plot FILE.png]
+                     [--output FILE.csv] [--plot FILE.png] [--no-progress]
     orbiflex simulate CONFIG [--orbits N] [--set NAME=VALUE ...] [--output FILE.csv]
                              [--plot FILE.png] [--rtol R] [--output-interval S]
-                             [--solver CVode|Euler] [--step-size S] [--no-progress]
+                             [--interface cs|me] [--solver CVode|Euler] [--step-size S] [--no-progress]
     orbiflex info CONFIG
     orbiflex equilibrium CONFIG
     orbiflex schema [-o FILE.json]
@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import OrbiflexError
+from .errors import OrbiflexError, SimulationError
 
 __all__ = ["main"]
 
@@ -105,6 +105,7 @@ def _parser():
     control.add_argument("--sample-time", type=float, metavar="S", help="sample and hold the controller output")
     control.add_argument("--output", metavar="FILE.csv", help="write the run as CSV")
     control.add_argument("--plot", metavar="FILE.png", help="plot attitude, torques and deflections")
+    control.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     control.set_defaults(command=_control)
 
     simulate = commands.add_parser("simulate", help="simulate a configuration or FMU for some orbits")
@@ -118,7 +119,10 @@ def _parser():
     simulate.add_argument("--rtol", type=float, default=1e-8, help="relative tolerance (default 1e-8)")
     simulate.add_argument("--output-interval", type=float, metavar="S",
                           help="output interval [s] (default: the FMU's recommended one)")
-    simulate.add_argument("--solver", choices=("CVode", "Euler"), default="CVode", help="integrator")
+    simulate.add_argument("--interface", choices=("cs", "me"), default="cs",
+                          help="cs: Co-Simulation, the FMU's own CVODE between output points (default, the "
+                          "faster); me: Model Exchange integrated by fmpy (--solver)")
+    simulate.add_argument("--solver", choices=("CVode", "Euler"), default="CVode", help="integrator of --interface me")
     simulate.add_argument("--step-size", type=float, metavar="S", help="fixed step of the Euler solver [s]")
     simulate.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     simulate.set_defaults(command=_simulate)
@@ -181,7 +185,7 @@ def _control(arguments):
                       switch_on_time=arguments.switch_on, bandwidth=arguments.bandwidth,
                       torque_max=arguments.torque_max, lqr_weights=arguments.lqr_weights,
                       parameters=parse_assignments(arguments.assignments), sample_time=arguments.sample_time,
-                      loop=arguments.loop)
+                      loop=arguments.loop, progress=arguments.progress)
     print(f"{run.description}: {arguments.orbits:g} orbit(s), {time.perf_counter() - wall_start:.1f} s wall time")
     width = max(len(name) for name in run.metrics)
     for name, value in run.metrics.items():
@@ -195,15 +199,22 @@ def _control(arguments):
 def _simulate(arguments):
     """``orbiflex simulate``: simulate, write the requested files, print a summary."""
     from .fmu.model_description import load_model_description, resolve_fmu, variable_units
-    from .simulation.simulate import parse_assignments, result_to_csv, simulate
+    from .simulation.simulate import parse_assignments, result_to_csv, simulate, simulate_cs
 
     fmu = resolve_fmu(arguments.config)
     start_values = parse_assignments(arguments.assignments,
                                      units=variable_units(load_model_description(fmu)))
     wall_start = time.perf_counter()
-    result = simulate(fmu, orbits=arguments.orbits, start_values=start_values, rtol=arguments.rtol,
-                      output_interval=arguments.output_interval, solver=arguments.solver,
-                      step_size=arguments.step_size, progress=arguments.progress)
+    if arguments.interface == "cs":
+        if arguments.solver != "CVode" or arguments.step_size is not None:
+            raise SimulationError("--solver and --step-size choose fmpy's integrator for --interface me; "
+                                  "Co-Simulation integrates with the FMU's own CVODE")
+        result = simulate_cs(fmu, orbits=arguments.orbits, start_values=start_values, rtol=arguments.rtol,
+                             communication_step=arguments.output_interval, progress=arguments.progress)
+    else:
+        result = simulate(fmu, orbits=arguments.orbits, start_values=start_values, rtol=arguments.rtol,
+                          output_interval=arguments.output_interval, solver=arguments.solver,
+                          step_size=arguments.step_size, progress=arguments.progress)
     wall_time = time.perf_counter() - wall_start
     written = []
     if arguments.output:

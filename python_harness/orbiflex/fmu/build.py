@@ -95,7 +95,6 @@ def build_fmu(config_path: str | os.PathLike | Spacecraft, output: str | os.Path
     cfg = spacecraft.to_core()
     output = Path(output) if output else REPO / "build" / "fmus" / f"{source.stem}.fmu"
     output.parent.mkdir(parents=True, exist_ok=True)
-    library = core_binary("orbiflex.so")
     with tempfile.TemporaryDirectory() as tmp:
         resources = Path(tmp)
         write_normalized_json(cfg, resources / "spacecraft.json")
@@ -106,13 +105,21 @@ def build_fmu(config_path: str | os.PathLike | Spacecraft, output: str | os.Path
         except BuildError as error:
             what = f"{source}" + (f" ({controller['type']} controller)" if controller is not None else "")
             raise BuildError(f"{what}: {error}") from None
-        partial = output.with_suffix(".fmu.partial")
-        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
-            z.writestr("modelDescription.xml", xml)
-            z.write(library, "binaries/linux64/orbiflex.so")
-            for resource in sorted(resources.iterdir()):
-                z.write(resource, "resources/" + resource.name)
-            z.writestr("resources/" + source.name, spacecraft.to_yaml() if isinstance(config_path, Spacecraft)
-                       else source.read_bytes())
-        partial.replace(output)
+        configuration = spacecraft.to_yaml().encode() if isinstance(config_path, Spacecraft) else source.read_bytes()
+        package_fmu(resources, xml, output, extra_resources={source.name: configuration})
+    return output
+
+
+def package_fmu(resources: Path, xml: str, output: Path, *, extra_resources=None) -> Path:
+    """Zip modelDescription.xml, the core library and ``resources`` (plus
+    ``extra_resources``, name -> bytes) into ``output``, replacing it only once complete."""
+    partial = output.with_suffix(".fmu.partial")
+    with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("modelDescription.xml", xml)
+        z.write(core_binary("orbiflex.so"), "binaries/linux64/orbiflex.so")
+        for resource in sorted(resources.iterdir()):
+            z.write(resource, "resources/" + resource.name)
+        for name, data in (extra_resources or {}).items():
+            z.writestr("resources/" + name, data)
+    partial.replace(output)
     return output

@@ -1,0 +1,99 @@
+// The Co-Simulation step driver: integrates a Component (component.hpp)
+// between communication points with SUNDIALS CVODE (linked statically), for
+// the FMI 2 and FMI 3 Co-Simulation entry points alike. No FMI type here.
+//
+// - Inputs are held constant over a step (the component keeps the values the
+//   master set); a change of an input value restarts the solver, since the
+//   right-hand side jumps there.
+// - Time events (Component::newDiscreteStates' nextEventTime: the constant-rate
+//   deployments' start and stop) are met exactly inside a step: the solver stops
+//   at the event (CVODE's stop time), the component applies it, the solver
+//   restarts from the new states. An event at the end of a step is applied
+//   before doStep returns, so the states at a communication point are the
+//   right limit.
+// - Between steps CVODE keeps its history (order, step size) unless something
+//   changed from outside: invalidate() (an FMU state restored, a parameter set,
+//   a reset), an input changed, or an event. The solver's own state is not part
+//   of an FMU state: a restored snapshot restarts the solver. So that a
+//   continuation from a snapshot is the same to the last bit as the one that
+//   went on, the FMI layer calls invalidate() when it takes a snapshot too.
+// - A failed step (CVODE error, or equations of motion that fail) throws
+//   StepFailed with CVODE's message and puts the component back at the states,
+//   time and event bookkeeping it had at the start of the step.
+//
+// Method, chosen by measurement (orbiflex-cosim-benchmark, tools/cosim_benchmark.cpp): BDF with
+// Newton iteration on a dense Jacobian from CVODE's difference quotients. Internal steps and
+// right-hand sides (rhs, difference quotients included) for one orbit in 10-s communication steps
+// (insat2: one day in 60-s steps):
+//                   Adams (functional)     BDF, exact Jacobian            BDF, difference quotients
+//   pmc  rtol 1e-8   54.8 k steps  86 k rhs  57.7 k   62 k + 28.8 k dual dirs   58.5 k   92 k
+//   pmc  rtol 1e-10  90.7 k       140 k     124 k    131 k + 62 k               124 k   192 k
+//   fel  rtol 1e-8  160 k         284 k     109 k    115 k + 36 k               105 k   145 k
+//   fel  rtol 1e-10 281 k         505 k     429 k    458 k + 143 k              427 k   599 k
+//   sfu  rtol 1e-8   46.6 k        82 k      64.8 k   70 k + 11 k                63.4 k   79 k
+//   insat2 rtol 1e-8 756 k       1410 k     759 k    796 k + 152 k              726 k   904 k
+// At the default tolerance (1e-8) BDF with difference quotients is never more than 7 % dearer
+// than Adams (pmc) and takes half its rhs on the FEL and two thirds on INSAT II, presumably because
+// their fast modes let functional iteration converge only in small steps; Adams wins at 1e-10. The exact
+// Jacobian is the dearest: a dual-number direction costs about two rhs (pmc: 238 us against
+// 115 us, orbiflex-check tangent-bench / bench), and CVODE reuses a Jacobian over ~60 steps, so
+// its exactness buys nothing measurable. Method::Adams and Method::Bdf (the exact Jacobian, one
+// Component::directionalDerivative per column, where the component provides them) stay
+// selectable through setMethod.
+//
+// Absolute tolerances are the relative tolerance times each state's nominal
+// value, as fmpy does for Model Exchange, so CS and ME runs at the same
+// tolerance are comparable.
+#pragma once
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "component.hpp"
+
+namespace orbiflex {
+
+struct StepFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class CoSimulation {
+ public:
+  enum class Method { Adams, Bdf, BdfDifferenceQuotients };
+
+  explicit CoSimulation(Component& component);
+  ~CoSimulation();
+  CoSimulation(const CoSimulation&) = delete;
+  CoSimulation& operator=(const CoSimulation&) = delete;
+
+  // Relative tolerance (> 0) and largest internal step in s (0 = unlimited); restarts the solver.
+  void configure(double relativeTolerance, double maxStep);
+  void setMethod(Method method);
+  // After initialization: processes the events at the start time and starts the solver from the
+  // component's current states and time; zeroes the counters.
+  void start();
+  // Advances the component from its current time t by `step` (> 0, finite) to t + step. On failure
+  // throws StepFailed with a message; the component is then back at its states and time of t.
+  void doStep(double step);
+  // The component's states were changed from outside (FMU state restored, reset, parameters set):
+  // the solver restarts (and asks the component for its next time event) at the next doStep.
+  void invalidate();
+  // The component's current time (its independent variable), s.
+  double time() const;
+
+  std::string solverName() const;  // e.g. "SUNDIALS CVODE 6.4.1, BDF, Newton iteration, difference-quotient Jacobian"
+  // Right-hand sides, Jacobians and internal steps since start().
+  struct Counters {
+    long rhs = 0, jacobians = 0, steps = 0;
+  };
+  Counters counters() const;
+
+ private:
+  struct Solver;  // the SUNDIALS objects
+  void restart();
+  void integrateTo(double target);
+  Component& component_;
+  std::unique_ptr<Solver> solver_;
+};
+
+}  // namespace orbiflex
