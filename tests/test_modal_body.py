@@ -245,6 +245,8 @@ def _good():
     (lambda d: d.update(nodes=d["nodes"] + [0.1, 0.0, 0.0]), "must have a node at the body origin"),
     (lambda d: d.update(mass_matrix=np.eye(30)), "array 'mass_matrix' (a consistent mass) is not supported"),
     (lambda d: d.update(inertia=-np.ones((5, 3, 3))), "array 'inertia' must be positive semi-definite"),
+    (lambda d: (d.update(mass=np.array([0.0, 0.0, 0.0, 0.0, 1.0])), d["shapes"][0].__setitem__(4, 0.0)),
+     "has a mode without modal mass"),
 ])
 def test_bad_modal_files_are_refused_naming_the_file_and_the_array(tmp_path, change, message):
     data = _good()

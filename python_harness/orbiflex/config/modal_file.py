@@ -142,6 +142,10 @@ def read_modal_file(path, modes=None):
             scale = abs(largest)
         shapes[r] *= np.sign(largest) / scale
     mm = modal_mass(shapes, mass, inertia)
+    if np.any(np.diag(mm) <= 0):
+        r = int(np.argmin(np.diag(mm)))
+        raise invalid(f"{where}: array 'shapes' has a mode without modal mass (mode {r + 1} moves only massless "
+                      "nodes)")
     diagonal = np.sqrt(np.outer(np.diag(mm), np.diag(mm)))
     coupling = np.abs(mm - np.diag(np.diag(mm))) / diagonal
     if coupling.max() > ORTHOGONALITY_TOLERANCE:

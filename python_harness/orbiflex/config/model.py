@@ -8,7 +8,8 @@ kind, ``modes`` ``[]``, ``initial`` ``{}``), bodies in the file's order, the cen
 A beam or plate appendage is cantilevered at its own x = 0 along +X; as the central body it is
 free-free, x in [-l/2, l/2].  A plate spans y in [-w/2, w/2] and deflects along its own Z.
 A thermal block gives l* directly, as L* = l / l* (§4.3.2) or from the material (Eqs. 2.16, 2.19);
-a slew is Eq. (4.4) in time or a table splined with zero end rates (§4.4); a deployment's
+a ``modal`` body reads its FE nodes and modes from a file (:mod:`.modal_file`), written into the
+normalized body as its ``modal`` block; a slew is Eq. (4.4) in time or a table splined with zero end rates (§4.4); a deployment's
 ``length`` and ``mass`` are the deployed values, the stowed part at the root (§4.5).
 """
 
