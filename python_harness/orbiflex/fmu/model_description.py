@@ -76,8 +76,13 @@ def continuous_state_names(model_description):
 
 
 def output_names(model_description):
-    """Names of the variables with causality ``output``, in model-description order."""
-    return [output.variable.name for output in model_description.outputs]
+    """Names of the outputs besides the continuous states, in model-description order.
+
+    Every state is an output too (causality ``output``, DESIGN §1); :func:`continuous_state_names`
+    lists those.
+    """
+    states = set(continuous_state_names(model_description))
+    return [output.variable.name for output in model_description.outputs if output.variable.name not in states]
 
 
 def settable_names(model_description):
