@@ -19,7 +19,7 @@ enum class OutputKind {
   TrueAnomaly, OrbitCount, AngularVelocity, AngularAcceleration, AngularAccelerationMicroG, TipY, TipZ, PlateTip,
   TipElasticY, TipElasticZ, PlateTipElastic,
   CentreAcceleration, CentreOfMassShift, SystemInertia, EnergyKinetic, EnergyPotential, EnergyJacobi,
-  SunCosine, SlewAngle, SlewTorque, SlewPower, Pointing, FltMass, FltForce, AngularMomentum, DeployLength
+  SunCosine, SlewAngle, SlewTorque, SlewPower, Pointing, FltMass, FltForce, AngularMomentum, DeployLength, NodeDisplacement
 };
 
 // Which field of the Spacecraft a parameter is.
