@@ -1,7 +1,7 @@
 """The Python harness: simulate, CSV, plots, info and the ``orbiflex`` command line.
 
 One FMU (a rigid hub with one beam boom, built from a YAML written here) is
-built per session with :func:`orbiflex.build.build_fmu`; with
+built per session with :func:`orbiflex.fmu.build_fmu`; with
 ``ORBIFLEX_CORE_DIR`` set the already compiled core is reused, otherwise the
 core is compiled into ``build/core`` first (about a minute).
 """
@@ -18,17 +18,10 @@ import pytest
 
 from orbiflex.cli import main
 from orbiflex.errors import OrbiflexError, SimulationError
-from orbiflex.info import describe
-from orbiflex.plots import plot_response
-from orbiflex.simulate import (
-    continuous_state_names,
-    load_model_description,
-    output_names,
-    parse_assignments,
-    result_to_csv,
-    simulate,
-    variable_units,
-)
+from orbiflex.fmu.info import describe
+from orbiflex.fmu.model_description import continuous_state_names, load_model_description, output_names, variable_units
+from orbiflex.simulation import parse_assignments, result_to_csv, simulate
+from orbiflex.simulation.plots import plot_response
 
 REPO = Path(__file__).resolve().parent.parent
 PERIOD = 5400.0  # s
@@ -66,7 +59,7 @@ bodies:
 @pytest.fixture(scope="session")
 def fmu(tmp_path_factory):
     """The hub + beam FMU, built once per session."""
-    from orbiflex.build import build_fmu
+    from orbiflex.fmu import build_fmu
 
     directory = tmp_path_factory.mktemp("harness")
     config = directory / "hub_beam.yaml"
@@ -346,7 +339,7 @@ def test_cli_equilibrium_prints_the_trim(fmu, monkeypatch, capsys):
         return {"attitude_deg": [0.74, -0.01, 0.0], "modal": {"boom.P1": -1.5e-3, "boom.Q1": 2e-6},
                 "residual": 3e-12}
 
-    monkeypatch.setitem(sys.modules, "orbiflex.equilibrium",
+    monkeypatch.setitem(sys.modules, "orbiflex.control.equilibrium",
                         types.SimpleNamespace(find_equilibrium=find_equilibrium))
     assert main(["equilibrium", str(fmu)]) == 0
     out = capsys.readouterr().out
@@ -371,3 +364,21 @@ def test_python_dash_m_orbiflex(fmu, tmp_path):
 
 def test_every_error_is_an_orbiflex_error():
     assert issubclass(SimulationError, OrbiflexError)
+
+
+def test_build_from_a_spacecraft_variant(tmp_path):
+    """orbiflex.build takes a validated Spacecraft: its change reaches the FMU, its YAML ships in resources/."""
+    import zipfile
+
+    import orbiflex
+    from orbiflex.config import Spacecraft
+    from orbiflex.fmu.model_description import start_value
+
+    craft = Spacecraft.from_yaml(REPO / "configs" / "insat2.yaml").with_body("solar_array", frequency=0.1)
+    fmu = orbiflex.build(craft, tmp_path / "soft.fmu")
+    description = load_model_description(fmu)
+    assert start_value(description, "solar_array.frequency") == pytest.approx(0.1)
+    with zipfile.ZipFile(fmu) as archive:
+        shipped = archive.read("resources/insat2.yaml").decode("utf-8")
+    (tmp_path / "shipped.yaml").write_text(shipped, encoding="utf-8")
+    assert Spacecraft.from_yaml(tmp_path / "shipped.yaml") == craft

@@ -1,4 +1,4 @@
-"""The chapter-5 control studies (orbiflex.study_control): the FLT's desired trajectory and switch-on
+"""The chapter-5 control studies (orbiflex.studies.insat2_flt, orbiflex.studies.mss_control): the FLT's desired trajectory and switch-on
 time, the rigid-appendage variant, the MSS half-way controller against §5.5 and Table 5-3, and each
 study end to end on a reduced horizon.
 
@@ -13,13 +13,16 @@ import numpy as np
 import pytest
 import yaml
 
-from orbiflex import study_control
-from orbiflex.build import build_fmu
-from orbiflex.closed_loop import simulate_closed_loop
-from orbiflex.control_designs import flt_controller, gains_from_orbit_units, qolc_controller
+from orbiflex.studies import mss_control
+from orbiflex.fmu import build_fmu
+from orbiflex.control.closed_loop import simulate_closed_loop
+from orbiflex.control.designs import flt_controller, gains_from_orbit_units, qolc_controller
 from orbiflex.fmu import PlantFunction
-from orbiflex.studies import MSS_CONFIG, STUDIES, find_body, load_config_dict, run_study, slew_variant, write_variant
-from orbiflex.study_control import (INSAT2_CONFIG, MSS_CONTROL_CASES, MSS_GAINS, TABLE_5_3, rigid_appendages)
+from orbiflex.studies import STUDIES, run_study
+from orbiflex.studies.common import MSS_CONFIG, load_spacecraft, write_variant
+from orbiflex.studies.insat2_flt import INSAT2_CONFIG, rigid_appendages
+from orbiflex.studies.mss_control import MSS_CONTROL_CASES, MSS_GAINS, TABLE_5_3
+from orbiflex.studies.mss_slew import slew_variant
 from physics import CONFIGS, fmu_for
 
 ANGLES = ("pitch", "roll", "yaw")
@@ -209,7 +212,7 @@ def test_qolc_regulator_departs_from_the_closed_form_but_stays_bounded():
 def test_rigid_appendages_keep_the_undeformed_mass_distribution(tmp_path):
     """Rigid array and boom: the same composite inertia about the system c.m. as the flexible
     spacecraft undeformed (both from the FMUs, ~1e-9), and no modal states left."""
-    base = load_config_dict(INSAT2_CONFIG)
+    base = load_spacecraft(INSAT2_CONFIG)
     rigid = write_variant(rigid_appendages(base), case="rigid", path=tmp_path / "rigid.yaml")
     with PlantFunction(build_fmu(rigid, tmp_path / "rigid.fmu")) as plant:
         assert plant.state_names == [*ANGLES, *RATES]
@@ -233,13 +236,13 @@ def test_mss_half_way_control_reproduces_the_attitude_and_yaw_torque_of_fig_5_16
     The attitude is the slew's excitation decaying under the (slow, K_p = 1) controller."""
     case = MSS_CONTROL_CASES[0]
     assert case.slug == "op_5min_halfway" and case.switch_on == "half-way"
-    data = slew_variant(load_config_dict(MSS_CONFIG), case=case.slew)
-    slew = find_body(data, "lower_link")["slew"]
-    assert (slew["axis"], slew["duration"]) == ("y", 300.0)
+    data = slew_variant(load_spacecraft(MSS_CONFIG), case=case.slew)
+    slew = data.body("lower_link").slew
+    assert (slew.axis, slew.duration) == ("y", 300.0)
     fmu = build_fmu(write_variant(data, case="c", path=tmp_path / "c.yaml"), tmp_path / "c.fmu")
-    n = 2 * math.pi / data["orbit"]["period"]
+    n = 2 * math.pi / data.orbit.period
     kp, kv = gains_from_orbit_units(*MSS_GAINS, n)
-    t_end = 0.25 * data["orbit"]["period"]
+    t_end = 0.25 * data.orbit.period
     run = simulate_closed_loop(fmu, flt_controller(kp=kp, kv=kv, switch_on_time=150.0), t_end=t_end, rtol=1e-9,
                                max_step=1.0)
     free = simulate_closed_loop(fmu, lambda t, x, plant: {}, t_end=t_end, rtol=1e-9, max_step=1.0)
@@ -303,4 +306,4 @@ def test_mss_control_study_end_to_end_on_a_tenth_of_an_orbit(tmp_path):
         assert rows[(case.label, "mean S_tot at 0.1 orbit [cm]")].thesis is None   # not Table 5-3's 0.25 orbit
     assert len(report.figures) == len(MSS_CONTROL_CASES)
     assert "mss-control" in STUDIES and "insat2-flt" in STUDIES
-    assert study_control.mss_control is STUDIES["mss-control"]
+    assert mss_control.mss_control is STUDIES["mss-control"]

@@ -32,11 +32,8 @@ import numpy as np
 import yaml
 from fmpy import extract, instantiate_fmu, read_model_description, simulate_fmu
 
-from .build import REPO, build_fmu, core_binary, package_fmu, variable_table
+from .fmu.build import REPO, build_fmu, core_binary, package_fmu, render, variable_table
 from .config import load_config, write_normalized_json
-
-sys.path.insert(0, str(REPO))
-from model_description.generate import render  # noqa: E402  (repository module)
 
 
 def build_oscillator_fmu(output, *, omega=1.0):

@@ -12,6 +12,7 @@
                              [--solver CVode|Euler] [--step-size S] [--no-progress]
     orbiflex info CONFIG
     orbiflex equilibrium CONFIG
+    orbiflex schema [-o FILE.json]
     orbiflex study NAME [--out DIR] [--orbits N]
     orbiflex study --list
     orbiflex sweep SPEC.yaml [--out DIR] [--workers N | --scheduler ADDRESS | --serial] [--no-progress]
@@ -24,9 +25,11 @@
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -84,7 +87,7 @@ def _parser():
                        "quasi-open loop (§5.3.1); pd: body-frame PD with saturation; lqr: LQR on the "
                        "exact linearization")
     which.add_argument("--loop", metavar="LOOP.yaml", help="controller FMUs and their connections by name "
-                       "(format: orbiflex.loop_blocks.load_loop)")
+                       "(format: orbiflex.control.loop_blocks.load_loop)")
     control.add_argument("--orbits", type=float, default=0.01, help="orbits to simulate (default 0.01)")
     control.add_argument("--kp-bar", type=float, help="flt/qclc/qolc position gain in orbit-rate units (36e4)")
     control.add_argument("--kv-bar", type=float, help="flt/qclc/qolc velocity gain in orbit-rate units (1.2e3)")
@@ -129,6 +132,10 @@ def _parser():
     equilibrium.add_argument("config", metavar="CONFIG", help="a .yaml configuration or an .fmu file")
     equilibrium.set_defaults(command=_equilibrium)
 
+    schema = commands.add_parser("schema", help="print the configuration's JSON Schema (for an editor's YAML support)")
+    schema.add_argument("-o", "--output", metavar="FILE.json", help="write it to this file instead")
+    schema.set_defaults(command=_schema)
+
     study = commands.add_parser("study", help="rerun a thesis study: figures and a comparison table in DIR/NAME/")
     selection = study.add_mutually_exclusive_group(required=True)
     selection.add_argument("name", nargs="?", metavar="NAME", help="the study (--list names them)")
@@ -154,8 +161,8 @@ def _parser():
 
 def _build(arguments):
     """``orbiflex build``: build the spacecraft (or a controller) FMU and print its path."""
-    from .build import build_fmu
-    from .controller_fmus import build_controller_fmu
+    from .fmu.build import build_fmu
+    from .fmu.controllers import build_controller_fmu
 
     if arguments.controller:
         print(build_controller_fmu(arguments.config, arguments.controller, arguments.output))
@@ -165,8 +172,8 @@ def _build(arguments):
 
 def _control(arguments):
     """``orbiflex control``: run the closed loop, print its metrics, write the requested files."""
-    from .control_run import plot_control, run_control, write_control_csv
-    from .simulate import parse_assignments
+    from .control.run import plot_control, run_control, write_control_csv
+    from .simulation.simulate import parse_assignments
 
     gains = {name: getattr(arguments, name) for name in ("kp_bar", "kv_bar", "kp", "kv", "kd")
              if getattr(arguments, name) is not None}
@@ -188,8 +195,8 @@ def _control(arguments):
 
 def _simulate(arguments):
     """``orbiflex simulate``: simulate, write the requested files, print a summary."""
-    from .simulate import load_model_description, parse_assignments, resolve_fmu, result_to_csv, simulate, \
-        variable_units
+    from .fmu.model_description import load_model_description, resolve_fmu, variable_units
+    from .simulation.simulate import parse_assignments, result_to_csv, simulate
 
     fmu = resolve_fmu(arguments.config)
     start_values = parse_assignments(arguments.assignments,
@@ -203,7 +210,7 @@ def _simulate(arguments):
     if arguments.output:
         written.append(result_to_csv(result, arguments.output))
     if arguments.plot:
-        from .plots import plot_response
+        from .simulation.plots import plot_response
 
         written.append(plot_response(result, arguments.plot))
     print(_summary(result, fmu=fmu, orbits=arguments.orbits, wall_time=wall_time))
@@ -213,7 +220,7 @@ def _simulate(arguments):
 
 def _summary(result, *, fmu, orbits, wall_time):
     """A few lines a dynamicist checks first: final attitude, largest tip deflection, Jacobi drift."""
-    from .plots import tip_names
+    from .simulation.plots import tip_names
 
     names = result.dtype.names
     lines = [f"{fmu}: {orbits:g} orbit(s), {result['time'][-1]:g} s simulated, {len(result)} samples, "
@@ -239,15 +246,15 @@ def _summary(result, *, fmu, orbits, wall_time):
 
 def _info(arguments):
     """``orbiflex info``: print the variable tables."""
-    from .info import describe
+    from .fmu.info import describe
 
     print(describe(arguments.config))
 
 
 def _equilibrium(arguments):
     """``orbiflex equilibrium``: print the equilibrium attitude and modal deflections."""
-    from .equilibrium import find_equilibrium
-    from .simulate import resolve_fmu
+    from .control.equilibrium import find_equilibrium
+    from .fmu.model_description import resolve_fmu
 
     fmu = resolve_fmu(arguments.config)
     equilibrium = find_equilibrium(fmu)
@@ -276,6 +283,18 @@ def _sweep(arguments):
     if report.failed:
         raise SweepError(f"{len(report.failed)} of {len(report.rows)} point(s) failed (see {report.table}); "
                          "rerun to retry them")
+
+
+def _schema(arguments):
+    """``orbiflex schema``: the JSON Schema of a configuration file, from the typed model."""
+    from .config import Spacecraft
+
+    text = json.dumps(Spacecraft.json_schema(), indent=2, ensure_ascii=False) + "\n"
+    if arguments.output is None:
+        sys.stdout.write(text)
+    else:
+        Path(arguments.output).write_text(text, encoding="utf-8")
+        print(f"wrote {arguments.output}")
 
 
 def _study(arguments):

@@ -14,11 +14,11 @@ import tempfile
 import zipfile
 from pathlib import Path
 
-from .config import load_config, write_normalized_json
-from .errors import BuildError
+from ..config import Spacecraft, write_normalized_json
+from ..errors import BuildError
 
 #: The repository root (python_harness/orbiflex/build.py -> repo).
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[3]
 #: Where CMake builds the core; ``ORBIFLEX_CORE_DIR`` overrides it.
 CORE_DIR = Path(os.environ.get("ORBIFLEX_CORE_DIR", REPO / "build" / "core"))
 
@@ -68,20 +68,21 @@ def variable_table(resources: Path) -> dict:
     return json.loads(proc.stdout)
 
 
-def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None = None, *,
+def build_fmu(config_path: str | os.PathLike | Spacecraft, output: str | os.PathLike | None = None, *,
               controller: dict | None = None) -> Path:
-    """Build ``OUTPUT`` (default ``build/fmus/<name>.fmu``) from a YAML configuration.
+    """Build ``OUTPUT`` (default ``build/fmus/<name>.fmu``) from a YAML configuration or a Spacecraft.
 
     Parameters
     ----------
-    config_path : path-like
-        A spacecraft YAML file in the format of DESIGN §3.
+    config_path : path-like or Spacecraft
+        A spacecraft YAML file in the format of DESIGN §3, or the validated model of one
+        (``orbiflex.build(Spacecraft.from_yaml(path).with_body("boom", length=30.0), "x.fmu")``).
     output : path-like, optional
         Where to write the FMU.
     controller : dict, optional
         Build a controller FMU for this spacecraft instead of the spacecraft
         itself: the content of its ``resources/controller.json`` (see
-        :func:`orbiflex.controller_fmus.controller_resources`).
+        :func:`orbiflex.fmu.controllers.controller_resources`).
 
     Returns
     -------
@@ -89,8 +90,10 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
         The written FMU. An existing file is replaced only once the new FMU
         is complete, so a failed build leaves it intact.
     """
-    cfg = load_config(config_path)
-    output = Path(output) if output else REPO / "build" / "fmus" / f"{Path(config_path).stem}.fmu"
+    spacecraft = config_path if isinstance(config_path, Spacecraft) else Spacecraft.from_yaml(config_path)
+    source = Path(f"{spacecraft.name}.yaml" if isinstance(config_path, Spacecraft) else config_path)
+    cfg = spacecraft.to_core()
+    output = Path(output) if output else REPO / "build" / "fmus" / f"{source.stem}.fmu"
     output.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
         resources = Path(tmp)
@@ -100,20 +103,22 @@ def build_fmu(config_path: str | os.PathLike, output: str | os.PathLike | None =
         try:
             xml = render(variable_table(resources))
         except BuildError as error:
-            what = f"{config_path}" + (f" ({controller['type']} controller)" if controller is not None else "")
+            what = f"{source}" + (f" ({controller['type']} controller)" if controller is not None else "")
             raise BuildError(f"{what}: {error}") from None
-        package_fmu(resources, xml, output, extra_resources=[Path(config_path)])
+        (resources / source.name).write_bytes(spacecraft.to_yaml().encode() if isinstance(config_path, Spacecraft)
+                                              else source.read_bytes())
+        package_fmu(resources, xml, output)
     return output
 
 
-def package_fmu(resources: Path, xml: str, output: Path, *, extra_resources=()) -> Path:
-    """Zip modelDescription.xml, the core library and ``resources`` (plus
-    ``extra_resources``) into ``output``, replacing it only once complete."""
+def package_fmu(resources: Path, xml: str, output: Path) -> Path:
+    """Zip modelDescription.xml, the core library and ``resources`` into
+    ``output``, replacing it only once complete."""
     partial = output.with_suffix(".fmu.partial")
     with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
         z.writestr("modelDescription.xml", xml)
         z.write(core_binary("orbiflex.so"), "binaries/linux64/orbiflex.so")
-        for resource in [*sorted(resources.iterdir()), *extra_resources]:
+        for resource in sorted(resources.iterdir()):
             z.write(resource, "resources/" + resource.name)
     partial.replace(output)
     return output
