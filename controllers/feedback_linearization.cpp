@@ -112,6 +112,9 @@ QuasiOpenLoop::QuasiOpenLoop(const Spacecraft& spacecraft)
       data_(model_) {
   addAttitudeInputs();
   const int n = model_.coordinateCount();
+  if (model_.quaternion())
+    throw std::invalid_argument(spacecraft.name + " has attitude: quaternion: quasi-open-loop control integrates "
+                                "pitch, roll, yaw (attitude: euler)");
   if (n == 3) throw std::invalid_argument(spacecraft.name + " is rigid: quasi-open-loop control needs flexible coordinates");
   // The model's flexible states, named and starting as the spacecraft's ("model.<state>").
   const Eigen::VectorXd x0 = model_.initialState();

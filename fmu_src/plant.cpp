@@ -87,12 +87,15 @@ double Plant::modelTime() const {
 void Plant::evaluateModel() {
   refreshModel();
   if (evaluated_) return;
-  const int n = model_->coordinateCount();
-  if (!evaluate(*model_, *data_, modelTime(), x_.head(n), x_.tail(n), inputs_)) {
+  const int n = model_->coordinateCount(), nq = model_->configurationCount();
+  if (!evaluate(*model_, *data_, modelTime(), x_.head(nq), x_.tail(n), inputs_)) {
     std::ostringstream os;
     os << "equations of motion failed at t = " << time_
-       << " s: the mass matrix is not positive definite or a value is not finite (pitch = " << x_(0)
-       << " rad, roll = " << x_(1) << " rad, yaw = " << x_(2) << " rad)";
+       << " s: the mass matrix is not positive definite or a value is not finite (";
+    if (model_->quaternion())
+      os << "quaternion = (" << x_(0) << ", " << x_(1) << ", " << x_(2) << ", " << x_(3) << "))";
+    else
+      os << "pitch = " << x_(0) << " rad, roll = " << x_(1) << " rad, yaw = " << x_(2) << " rad)";
     throw std::runtime_error(os.str());
   }
   evaluated_ = true;
@@ -106,13 +109,13 @@ double Plant::get(const Variable& v) {
     case Binding::Parameter: return parameter(spacecraft_, v);
     case Binding::Derivative: {
       evaluateModel();
-      const int n = model_->coordinateCount();
-      return v.index < n ? x_(n + v.index) : data_->qdd(v.index - n);
+      const int nq = model_->configurationCount();
+      return v.index < nq ? data_->configurationRate(v.index) : data_->qdd(v.index - nq);
     }
     case Binding::Output:
       evaluateModel();
       if (v.output == OutputKind::FltMass || v.output == OutputKind::FltForce) reducedDynamics(*model_, *data_);
-      return outputValue(*model_, *data_, x_, v);
+      return outputValue(*model_, *data_, v);
   }
   return 0;
 }
@@ -147,21 +150,19 @@ void Plant::setStates(const double x[]) {
 
 void Plant::getDerivatives(double dx[]) {
   evaluateModel();
-  const int n = model_->coordinateCount();
-  for (int i = 0; i < n; ++i) {
-    dx[i] = x_(n + i);
-    dx[n + i] = data_->qdd(i);
-  }
+  const int n = model_->coordinateCount(), nq = model_->configurationCount();
+  for (int i = 0; i < nq; ++i) dx[i] = data_->configurationRate(i);
+  for (int i = 0; i < n; ++i) dx[nq + i] = data_->qdd(i);
 }
 
 EventUpdate Plant::newDiscreteStates() {
   refreshModel();
-  const int n = model_->coordinateCount();
+  const int n = model_->coordinateCount(), nq = model_->configurationCount();
   const double t = time_ - startTime_;
   // A constant-rate deployment starts or stops now: its impulse changes the rates.
   EventUpdate update;
   update.statesChanged = std::abs(t - pendingEvent_) <= eventTolerance(t) &&
-                         applyDeploymentImpulse(*model_, *data_, t, x_.head(n), x_.tail(n));
+                         applyDeploymentImpulse(*model_, *data_, t, x_.head(nq), x_.tail(n));
   if (update.statesChanged) {
     evaluated_ = false;
     processedEvent_ = t;

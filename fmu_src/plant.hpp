@@ -52,7 +52,7 @@ class Plant : public Component {
   std::unique_ptr<Data> data_;
   std::unique_ptr<VariableTable> variables_;
   std::unique_ptr<TangentModel> tangent_;  // of the current Model, made by the first directional derivative
-  Eigen::VectorXd x_, stateSeed_; // (q, q_dot), and a direction in it
+  Eigen::VectorXd x_, stateSeed_; // (configuration, speeds), and a direction in it
   Inputs inputs_;
   double time_ = 0, startTime_ = 0;
   double pendingEvent_ = 0;       // next time event (deployment start or stop), since start

@@ -46,6 +46,10 @@ template <class T> bool operator!=(const Dual<T>& a, const Dual<T>& b) { return 
 template <class T> Dual<T> sin(const Dual<T>& a) { using std::sin; using std::cos; return {sin(a.v), a.d * cos(a.v)}; }
 template <class T> Dual<T> cos(const Dual<T>& a) { using std::sin; using std::cos; return {cos(a.v), -(a.d * sin(a.v))}; }
 template <class T> Dual<T> exp(const Dual<T>& a) { using std::exp; const T e = exp(a.v); return {e, a.d * e}; }
+template <class T> Dual<T> atan2(const Dual<T>& y, const Dual<T>& x) {
+  using std::atan2;
+  return {atan2(y.v, x.v), (x.v * y.d - y.v * x.d) / (x.v * x.v + y.v * y.v)};
+}
 template <class T> Dual<T> sqrt(const Dual<T>& a) { using std::sqrt; const T s = sqrt(a.v); return {s, a.d / (s + s)}; }
 
 // The real part, recursively down to double (found by argument-dependent lookup).

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "body_forces.hpp"
+#include "environment.hpp"
 #include "kinematics.hpp"
 #include "rotation.hpp"
 #include "sun.hpp"
@@ -39,6 +40,7 @@ template <class S> DataT<S>::DataT(const Model& model)
   forceExt = qdExt = qddExt = scratchExt = VectorX<S>::Zero(nc);
   prescribedAcc = VectorX<S>::Zero(model.prescribedCount());
   rhs = qdd = scratchQ = VectorX<S>::Zero(n);
+  configurationRate = VectorX<S>::Zero(model.configurationCount());
   massQ = MatrixX<S>::Zero(n, n);
   flexibleRhs = MatrixX<S>::Zero(n - 3, 4);
   slewAngle = Eigen::VectorXd::Zero(model.slewBodies().size());
@@ -104,12 +106,22 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
       d.prescribedAcc(col - n) = bm.deployProfile().acceleration(t);
       bm.integralsAt(b.length, b.integrals);
     }
+    if (model.environmentActive())
+      d.environment = environmentAt(model.spacecraft(), d.orbit, sunInOrbitFrame(model.spacecraft().orbit, d.orbit.theta));
   }
-  d.attitude = q.template head<3>();
   d.qdExt.head(n) = qd;
-  d.attitudeMatrix = attitudeMatrix(q(0), q(1), q(2));
-  d.E = eulerRateMatrix(q(1), q(2));
-  d.Edot = eulerRateMatrixDot(q(1), q(2), qd(1), qd(2));
+  if (model.quaternion()) {  // the speeds are omega itself: E = identity
+    d.attitudeMatrix = quaternionMatrix<S>(q.template head<4>());
+    d.E.setIdentity();
+    d.Edot.setZero();
+    d.configurationRate.template head<4>() = quaternionRate<S>(q.template head<4>(), qd.template head<3>());
+    d.configurationRate.tail(n - 3) = qd.tail(n - 3);
+  } else {
+    d.configurationRate = qd;
+    d.attitudeMatrix = attitudeMatrix(q(0), q(1), q(2));
+    d.E = eulerRateMatrix(q(1), q(2));
+    d.Edot = eulerRateMatrixDot(q(1), q(2), qd(1), qd(2));
+  }
   d.sun = d.attitudeMatrix.transpose() * d.sunOrbit;
   frameKinematics(model, d, q, qd);
 
@@ -136,6 +148,11 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   d.forceExt.setZero();
   d.cmAccel0.setZero();
   d.potentialElastic = 0;
+  d.solarForce.setZero();
+  d.solarTorque.setZero();
+  d.dragForce.setZero();
+  d.dragTorque.setZero();
+  const Vector3 wind = d.attitudeMatrix.transpose() * d.environment.wind.template cast<S>();  // F_c
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodyModel& bm = model.body(k);
     BodyStateT<S>& b = d.body[k];
@@ -151,6 +168,19 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     d.linearMomentum += linear;
     d.angularMomentum += b.o.cross(linear) + b.C * p.template tail<3>();
     d.cmAccel0 += bodyForce(bm, b, d.l, d.cm, d.orbit.muOverR3);
+    const BodySpec& spec = model.spacecraft().bodies[k];
+    if (model.environmentActive() && spec.surface.active) {
+      const double length = bm.deploying() ? b.length : bm.fullLength();
+      const double extent = spec.kind == BodyKind::Plate ? length * bm.width() : length;
+      SurfaceLoad<S> solar, drag;
+      surfaceLoads(spec, bm, integralsOf(bm, b), extent, b.S, b.sun, Vector3(b.C.transpose() * wind), d.environment,
+                   b.force, solar, drag);
+      const Vector3 Fs = b.C * solar.force, Fd = b.C * drag.force;
+      d.solarForce += Fs;
+      d.solarTorque += b.o.cross(Fs) + b.C * solar.torque;
+      d.dragForce += Fd;
+      d.dragTorque += b.o.cross(Fd) + b.C * drag.torque;
+    }
     b.JF.noalias() = b.JL.transpose() * b.force;
     // deployment_model: thesis_appendage: Eq. (4.6)'s (m'/m) dT/dq_dot per deploying body, with the body's
     // own generalized momenta (J^T M_k J q_dot) and m its deployed mass, so m'/m = l_dot / l.
@@ -170,6 +200,12 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   // of C^f (DESIGN §4.2), i.e. a point mass -M at the centre of mass.
   d.massExt.noalias() -= (1.0 / M) * d.momentum.transpose().lazyProduct(d.momentum);
   d.forceExt.noalias() += (1.0 / M) * d.momentum.transpose() * d.cmAccel0;
+  if (model.environmentActive()) {
+    // External loads do virtual work on the motion relative to C^f: Q -= (∂v_cm/∂q_d)^T F.
+    d.forceExt.noalias() -= (1.0 / M) * d.momentum.transpose() * (d.solarForce + d.dragForce);
+    d.solarTorque -= d.cm.cross(d.solarForce);
+    d.dragTorque -= d.cm.cross(d.dragForce);
+  }
 
   // Applied forces: control torques.
   d.rhs = d.forceExt.head(n);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dual.hpp"
+#include "environment.hpp"
 #include "model.hpp"
 #include "positive_solver.hpp"
 
@@ -74,6 +75,7 @@ template <class S> struct DataT {
   Vector qdExt, qddExt;       // (q_d, theta_d, slew rates) and accelerations
   Vector prescribedAcc;       // (theta_dd, slew accelerations); time only, in S to multiply massExt
   Vector rhs, qdd, scratchQ, scratchExt;
+  Vector configurationRate;   // q_dot of the configuration: the speeds, or (1/2 q ⊗ omega, modal rates)
   PositiveSolver<S> solver;   // of massQ
   MatrixX<S> massQ;           // n x n
   // Eq. (5.8a): the dynamics reduced to the librational coordinates,
@@ -81,7 +83,6 @@ template <class S> struct DataT {
   // formed on request by reducedDynamics().
   bool reducedValid = false;
   InputsT<S> inputs;
-  Vector3 attitude = Vector3::Zero();
   Matrix3 fltMass;
   Vector3 fltForce;
   PositiveSolver<S> solverFlexible;
@@ -93,17 +94,24 @@ template <class S> struct DataT {
   double t = std::numeric_limits<double>::quiet_NaN();
   OrbitState orbit{};
   Vector3 sunOrbit;                           // the sun in F_s (Eq. 2.3)
-  Matrix3 attitudeMatrix, E, Edot;            // F_c -> F_s; Eq. (2.2)'s rate matrix and its rate
+  // F_c -> F_s; the matrix E of omega = E (attitude speeds) (Eq. 2.2; the identity
+  // with a quaternion) and its rate
+  Matrix3 attitudeMatrix, E, Edot;
   Vector3 l, sun, cm, omegaLib, omegaLibDot;  // sun: F_c components
   Vector3 linearMomentum, angularMomentum;    // about O_c in F_c; then about C^f in F_s
   Eigen::VectorXd slewAngle;                  // per slewing body
   Vector slewTorque;
   Matrix3 Nsys, inertiaSys;
+  // Environment (issue 12): the instant's state, and the loads' resultants in F_c
+  // (forces; torques about O_c, then about C^f after the evaluation).
+  EnvironmentState environment;
+  Vector3 solarForce, solarTorque, dragForce, dragTorque;
   S kinetic = 0, kinetic2 = 0, kinetic0 = 0, potentialGravity = 0, potentialElastic = 0;
 };
 using Data = DataT<double>;
 
-// Assembles M and the generalized forces at (t, q, q_d) and solves for q_dd.
+// Assembles M and the generalized forces at (t, q, q_d) and solves for q_dd:
+// q the configuration (Model::configurationCount()), q_d the generalized speeds.
 // Returns false when the mass matrix is not positive definite or a result is
 // not finite (the caller reports it). Instantiated for double and DualNumber.
 template <class S>

@@ -46,8 +46,8 @@ template <class S> void deploymentRates(const Model& model, int k, const BodyMod
 }  // namespace
 
 // Position-level kinematics and partial velocities of every body frame,
-// parents before children. Root: F_c itself, omega = E (alpha_d + theta_d e1)
-// (Eq. 2.2). Child k of p at the attach point a:
+// parents before children. Root: F_c itself, omega = E alpha_d + theta_d X_s
+// (Eq. 2.2; with a quaternion E = identity and alpha_d = omega relative to F_s). Child k of p at the attach point a:
 //   o_k = o_p + C_p (a + Phi_p(a) zeta_p)                             (Eq. 2.9)
 //   C_k = C_p Rz(th_z) Ry(th_y) Rx(th_x) R_k Rslew(mu),  th = Theta_p(a) zeta_p  (Eqs. 2.30-2.32)
 // with velocities and the velocity-dependent parts of the accelerations.
@@ -58,9 +58,9 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
   using Matrix3 = Mat3<S>;
   const int n = model.coordinateCount();
   const Matrix3& E = d.E;
-  const Matrix3& dE = d.Edot;
-  Vector3 betaDot = qd.template head<3>();
-  betaDot(0) += d.orbit.thetaDot;
+  const Vector3 attitudeRate = qd.template head<3>(), omegaRel = E * attitudeRate;
+  const Vector3 normal = d.attitudeMatrix.row(0).transpose();  // X_s, the orbit normal, in F_c
+  const double thetaDot = d.orbit.thetaDot;
 
   for (int k : model.treeOrder()) {
     BodyStateT<S>& b = d.body[k];
@@ -72,11 +72,12 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       b.JV.setZero();
       b.JW.setZero();
       b.JW.template leftCols<3>() = E;
-      b.JW.col(model.activePosition(k, n)) = E.col(0);  // theta_d acts like pitch_d
+      b.JW.col(model.activePosition(k, n)) = normal;  // theta_d about X_s (E's first column in Euler angles)
       b.V.setZero();
-      b.W = E * betaDot;
+      b.W = omegaRel + thetaDot * normal;
       b.A0.setZero();
-      b.alpha0 = dE * betaDot;
+      // d(X_s)/dt in F_c = X_s x omega_rel
+      b.alpha0 = d.Edot * attitudeRate + thetaDot * normal.cross(omegaRel);
     } else {
       const Joint& j = model.joint(k);
       const BodyStateT<S>& p = d.body[j.parent];
@@ -131,7 +132,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
     b.JL.template topRows<3>().noalias() = b.C.transpose() * b.JV;
     b.JL.template middleRows<3>(3).noalias() = b.C.transpose() * b.JW;
     b.sun.noalias() = b.C.transpose() * d.sun;
-    b.zeta.head(nk) = q.segment(model.offset(k), nk);
+    b.zeta.head(nk) = q.segment(model.configurationOffset(k), nk);
     b.zetaDot.head(nk) = qd.segment(model.offset(k), nk);
     thermalAmplitudes(bm, b);
     if (bm.deploying()) deploymentRates(model, k, bm, b);

@@ -23,7 +23,7 @@ class TangentModel {
   // is not positive definite or a value is not finite).
   bool directional(const Model& model, double t, const Eigen::VectorXd& x, const Inputs& u,
                    const Eigen::VectorXd& dx, const Inputs& du);
-  // d(x_dot) along the last direction: (the rate half of dx, d(q_dd)).
+  // d(x_dot) along the last direction: (d(configuration rate), d(q_dd)).
   const Eigen::VectorXd& stateDerivative() const { return dxDot_; }
   // d(output v) along the last direction.
   double output(const Model& model, const Variable& v);

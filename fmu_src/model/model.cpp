@@ -93,17 +93,27 @@ int Model::activePosition(int k, int column) const {
 }
 
 Eigen::VectorXd Model::initialState() const {
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * n_);
-  x.segment<3>(0) = spacecraft_.attitude;
-  x.segment<3>(n_) = spacecraft_.attitudeRate;
+  const int nq = configurationCount();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(nq + n_);
+  const Spacecraft& sc = spacecraft_;
+  if (quaternion()) {
+    const Eigen::Vector3d& a = sc.attitude;
+    x.head<4>() = sc.initialQuaternionGiven ? Eigen::Vector4d(sc.initialQuaternion.normalized())
+                                             : matrixQuaternion(attitudeMatrix(a(0), a(1), a(2)));
+    // Eq. (2.2) without the orbital rate: omega relative to F_s from the Euler rates.
+    x.segment<3>(nq) = sc.initialOmegaGiven ? sc.initialOmega : Eigen::Vector3d(eulerRateMatrix(a(1), a(2)) * sc.attitudeRate);
+  } else {
+    x.segment<3>(0) = sc.attitude;
+    x.segment<3>(nq) = sc.attitudeRate;
+  }
   for (int k = 0; k < bodyCount(); ++k) {
-    const BodySpec& b = spacecraft_.bodies[k];
+    const BodySpec& b = sc.bodies[k];
     const auto names = b.coordinateNames();
     for (std::size_t r = 0; r < names.size(); ++r) {
       auto it = b.initial.find(names[r]);
-      if (it != b.initial.end()) x(offset_[k] + r) = it->second;
+      if (it != b.initial.end()) x(configurationOffset(k) + r) = it->second;
       it = b.initial.find(names[r] + "_rate");
-      if (it != b.initial.end()) x(n_ + offset_[k] + r) = it->second;
+      if (it != b.initial.end()) x(nq + offset_[k] + r) = it->second;
     }
   }
   return x;

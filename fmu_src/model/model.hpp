@@ -25,7 +25,18 @@ class Model {
  public:
   explicit Model(const Spacecraft& spacecraft);  // validates; throws std::invalid_argument
 
-  int coordinateCount() const { return n_; }     // N_q = 3 + modal coordinates
+  // The generalized speeds (Kane): Euler: q_dot = (pitch, roll, yaw, modal)
+  // rates; quaternion: (omega, modal rates). N = 3 + modal coordinates.
+  int coordinateCount() const { return n_; }
+  // The configuration: Euler: q = (pitch, roll, yaw, modal); quaternion:
+  // (w, x, y, z, modal), one more. States x = (configuration, speeds).
+  bool quaternion() const { return spacecraft_.quaternion(); }
+  // Solar pressure or drag on (environment.hpp).
+  bool environmentActive() const { return spacecraft_.environment.solarPressure || spacecraft_.environment.drag; }
+  int attitudeCount() const { return quaternion() ? 4 : 3; }
+  int configurationCount() const { return n_ + attitudeCount() - 3; }
+  // First modal coordinate of body k in the configuration (offset(k) is in the speeds).
+  int configurationOffset(int k) const { return offset_[k] + attitudeCount() - 3; }
   // Prescribed coordinates after q: theta (column n), one slew angle per slewing
   // body, then one length per deploying body.
   int prescribedCount() const { return 1 + static_cast<int>(slewBodies_.size() + deployBodies_.size()); }
@@ -51,7 +62,7 @@ class Model {
   const Eigen::Vector3d& undeformedCentreOfMass() const { return cm0_; }  // C^i_cm, F_c
   const Orbit& orbit() const { return orbit_; }
   const Spacecraft& spacecraft() const { return spacecraft_; }
-  // Initial state (q, q_dot) from the configuration.
+  // Initial state (configuration, speeds) from the configuration.
   Eigen::VectorXd initialState() const;
 
  private:

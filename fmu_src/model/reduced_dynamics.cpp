@@ -10,8 +10,7 @@ template <class S> void reducedDynamics(const Model& model, DataT<S>& d) {
   if (d.reducedValid) return;
   d.reducedValid = true;
   const int n = model.coordinateCount();
-  const Mat3<S> E = eulerRateMatrix(d.attitude(1), d.attitude(2));
-  const Vec3<S> control = d.inputs.generalizedTorque + E.transpose() * d.inputs.bodyTorque;
+  const Vec3<S> control = d.inputs.generalizedTorque + d.E.transpose() * d.inputs.bodyTorque;
   d.fltMass = d.massQ.template topLeftCorner<3, 3>();
   d.fltForce = control - d.rhs.template head<3>();
   if (n == 3) return;

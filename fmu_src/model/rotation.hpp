@@ -86,3 +86,63 @@ template <class S> Vec3<S> axial(const Mat3<S>& y) {
 }
 
 }  // namespace orbiflex
+
+namespace orbiflex {
+
+// Unit quaternion q = (w, x, y, z) of F_c relative to F_s: the rotation matrix
+// that maps F_c components to F_s components, as attitudeMatrix() does. The
+// quaternion is normalized here, so a drift of its norm never reaches the
+// physics (its rate, quaternionRate, keeps the norm constant analytically).
+template <class S, class Q> Mat3<S> quaternionMatrix(const Q& q) {
+  using std::sqrt;
+  const S inv = S(1.0) / sqrt(q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3));
+  const S w = q(0) * inv, x = q(1) * inv, y = q(2) * inv, z = q(3) * inv;
+  Mat3<S> c;
+  c << 1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y),
+       2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x),
+       2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y);
+  return c;
+}
+
+// q_dot = 1/2 q ⊗ (0, omega), omega in F_c: the quaternion's kinematics.
+// q . q_dot = 0, so the norm is an exact invariant of these equations.
+template <class S, class Q, class W> Eigen::Matrix<S, 4, 1> quaternionRate(const Q& q, const W& omega) {
+  Eigen::Matrix<S, 4, 1> r;
+  r << -q(1) * omega(0) - q(2) * omega(1) - q(3) * omega(2),
+        q(0) * omega(0) + q(2) * omega(2) - q(3) * omega(1),
+        q(0) * omega(1) + q(3) * omega(0) - q(1) * omega(2),
+        q(0) * omega(2) + q(1) * omega(1) - q(2) * omega(0);
+  return 0.5 * r;
+}
+
+// Quaternion (w, x, y, z) of a rotation matrix (Shepperd's method: the
+// largest of w, x, y, z first, so no division by a small number), w >= 0.
+inline Eigen::Vector4d matrixQuaternion(const Eigen::Matrix3d& c) {
+  const double tr = c.trace();
+  const Eigen::Vector4d big(tr, c(0, 0), c(1, 1), c(2, 2));
+  int i;
+  big.maxCoeff(&i);
+  Eigen::Vector4d q;
+  if (i == 0) {
+    q << 1.0 + tr, c(2, 1) - c(1, 2), c(0, 2) - c(2, 0), c(1, 0) - c(0, 1);
+  } else if (i == 1) {
+    q << c(2, 1) - c(1, 2), 1.0 + 2.0 * c(0, 0) - tr, c(0, 1) + c(1, 0), c(0, 2) + c(2, 0);
+  } else if (i == 2) {
+    q << c(0, 2) - c(2, 0), c(0, 1) + c(1, 0), 1.0 + 2.0 * c(1, 1) - tr, c(1, 2) + c(2, 1);
+  } else {
+    q << c(1, 0) - c(0, 1), c(0, 2) + c(2, 0), c(1, 2) + c(2, 1), 1.0 + 2.0 * c(2, 2) - tr;
+  }
+  q.normalize();
+  return q(0) < 0 ? Eigen::Vector4d(-q) : q;
+}
+
+// Pitch, roll, yaw of an attitude matrix C = Rx(pitch) Rz(roll) Ry(yaw):
+// C01 = -sin roll, (C00, C02) = cos roll (cos yaw, sin yaw),
+// (C11, C21) = cos roll (cos pitch, sin pitch). Roll in [-pi/2, pi/2].
+template <class S> Vec3<S> eulerAngles(const Mat3<S>& c) {
+  using std::atan2; using std::sqrt;
+  return Vec3<S>(atan2(c(2, 1), c(1, 1)), atan2(-c(0, 1), sqrt(c(0, 0) * c(0, 0) + c(0, 2) * c(0, 2))),
+                 atan2(c(0, 2), c(0, 0)));
+}
+
+}  // namespace orbiflex

@@ -126,12 +126,60 @@ BodySpec readBody(const json& jb, const json& all) {
     b.deploy.duration = number(d, "duration", w + ".deploy", 0);
     b.deploy.smooth = d.value("profile", std::string("constant_rate")) == "sine_ramp";
   }
+  if (jb.contains("surface") && jb.at("surface").is_object()) {
+    const json& f = jb.at("surface");
+    const std::string where = w + ".surface";
+    b.surface.active = true;
+    b.surface.absorbed = number(f, "absorbed", where, 1);
+    b.surface.specular = number(f, "specular", where, 0);
+    b.surface.diffuse = number(f, "diffuse", where, 0);
+    b.surface.dragCoefficient = number(f, "drag_coefficient", where, 2.2);
+    b.surface.diameter = number(f, "diameter", where, 0);
+    if (f.contains("facets") && f.at("facets").is_array())
+      for (std::size_t i = 0; i < f.at("facets").size(); ++i) {
+        const json& jf = f.at("facets").at(i);
+        const std::string at = where + ".facets[" + std::to_string(i) + "]";
+        SurfaceSpec::Facet facet;
+        facet.area = number(jf, "area", at, 0);
+        facet.normal = vector3(jf, "normal", at);
+        facet.position = vector3(jf, "position", at);
+        b.surface.facets.push_back(facet);
+      }
+  }
   if (jb.contains("initial") && jb.at("initial").is_object())
     for (auto it = jb.at("initial").begin(); it != jb.at("initial").end(); ++it)
       b.initial[it.key()] = it.value().get<double>();
   return b;
 }
 
+}  // namespace
+
+namespace {
+// A surface's coefficients and geometry (issue 12).
+void validateSurface(const BodySpec& b) {
+  const SurfaceSpec& f = b.surface;
+  const std::string w = b.name + ".surface";
+  const double c[3] = {f.absorbed, f.specular, f.diffuse};
+  const char* names[3] = {"absorbed", "specular", "diffuse"};
+  for (int i = 0; i < 3; ++i)
+    if (!(c[i] >= 0 && c[i] <= 1)) fail(w + "." + names[i], "in [0, 1]", c[i]);
+  if (std::abs(c[0] + c[1] + c[2] - 1) > 1e-9) fail(w + ": absorbed + specular + diffuse", "1", c[0] + c[1] + c[2]);
+  if (!(f.dragCoefficient >= 0 && std::isfinite(f.dragCoefficient))) fail(w + ".drag_coefficient", ">= 0", f.dragCoefficient);
+  switch (b.kind) {
+    case BodyKind::Beam: requirePositive(w + ".diameter", f.diameter); break;
+    case BodyKind::Plate: break;  // both faces, l w
+    case BodyKind::Rigid:
+      if (f.facets.empty()) throw std::invalid_argument(w + ".facets must list at least one facet of rigid body " + b.name);
+      for (std::size_t i = 0; i < f.facets.size(); ++i) {
+        const std::string at = w + ".facets[" + std::to_string(i) + "]";
+        requirePositive(at + ".area", f.facets[i].area);
+        if (!(std::abs(f.facets[i].normal.norm() - 1) < 1e-6)) fail(at + ".normal's norm", "1", f.facets[i].normal.norm());
+        for (int a = 0; a < 3; ++a) requireFinite(at + ".position", f.facets[i].position(a));
+      }
+      break;
+    case BodyKind::PointMass: throw std::invalid_argument(w + ": a point mass has no surface");
+  }
+}
 }  // namespace
 
 void Spacecraft::validate() const {
@@ -141,8 +189,23 @@ void Spacecraft::validate() const {
   for (int i = 0; i < 3; ++i) {
     requireFinite("initial attitude", attitude(i));
     requireFinite("initial attitude rate", attitudeRate(i));
+    requireFinite("initial.omega", initialOmega(i));
   }
+  for (int i = 0; i < 4; ++i) requireFinite("initial.quaternion", initialQuaternion(i));
+  if ((initialQuaternionGiven || initialOmegaGiven) && !quaternion())
+    throw std::invalid_argument("initial.quaternion and initial.omega need attitude: quaternion");
+  // a unit quaternion to the digits a user types (it is normalized when used)
+  if (std::abs(initialQuaternion.norm() - 1.0) > 1e-6) fail("initial.quaternion's norm", "1", initialQuaternion.norm());
   if (bodies.empty()) throw std::invalid_argument("bodies must list at least the central body");
+  requirePositive("environment.solar_pressure_1au", environment.solarPressureAt1AU);
+  if (environment.density >= 0 || !std::isfinite(environment.density)) requirePositive("environment.density", environment.density);
+  if (environment.solarPressure || environment.drag) {
+    bool any = false;
+    for (const BodySpec& b : bodies) any = any || b.surface.active;
+    if (!any)
+      throw std::invalid_argument(std::string("environment.") + (environment.solarPressure ? "solar_pressure" : "drag") +
+                                  " is on but no body declares a surface");
+  }
   for (std::size_t k = 0; k < bodies.size(); ++k) {
     const BodySpec& b = bodies[k];
     const std::string& n = b.name;
@@ -188,6 +251,7 @@ void Spacecraft::validate() const {
     }
     if (b.thermalLength < 0 || !std::isfinite(b.thermalLength)) fail(n + ".thermal.reference_length", "> 0", b.thermalLength);
     if (b.thermalLength > 0 && !b.flexible()) throw std::invalid_argument(n + ".thermal is not allowed on a rigid body");
+    if (b.surface.active) validateSurface(b);
     if (b.slew.active) {
       if (k == 0) throw std::invalid_argument(n + ".slew: the central body cannot slew");
       if (b.slew.axis < 0 || b.slew.axis > 2) fail(n + ".slew.axis", "0, 1 or 2", b.slew.axis);
@@ -252,9 +316,29 @@ Spacecraft readSpacecraft(const std::string& jsonPath) {
         sc.attitude(i) = number(ini, names[i], "initial", 0);
         sc.attitudeRate(i) = number(ini, std::string(names[i]) + "_rate", "initial", 0);
       }
+      if ((sc.initialQuaternionGiven = ini.contains("quaternion"))) {
+        const json& w = ini.at("quaternion");
+        if (!w.is_array() || w.size() != 4) throw std::invalid_argument("initial.quaternion must be [w, x, y, z]");
+        for (int i = 0; i < 4; ++i) sc.initialQuaternion(i) = w.at(i).get<double>();
+      }
+      if ((sc.initialOmegaGiven = ini.contains("omega"))) sc.initialOmega = vector3(ini, "omega", "initial");
     }
+    const std::string attitude = j.value("attitude", std::string("euler"));
+    if (attitude != "euler" && attitude != "quaternion")
+      throw std::invalid_argument("attitude must be euler or quaternion (got " + attitude + ")");
+    sc.attitudeCoordinates = attitude == "quaternion" ? Spacecraft::Attitude::Quaternion : Spacecraft::Attitude::Euler;
     const json& bodies = member(j, "bodies", "spacecraft");
     for (const json& jb : bodies) sc.bodies.push_back(readBody(jb, bodies));
+    if (j.contains("environment") && j.at("environment").is_object()) {
+      const json& e = j.at("environment");
+      EnvironmentSpec& env = sc.environment;
+      env.solarPressure = e.value("solar_pressure", false);
+      env.solarPressureAt1AU = number(e, "solar_pressure_1au", "environment", 4.56e-6);
+      env.shadow = e.value("shadow", true);
+      env.drag = e.value("drag", false);
+      env.coRotation = e.value("co_rotation", false);
+      env.density = e.contains("density") && !e.at("density").is_null() ? number(e, "density", "environment", 0) : -1.0;
+    }
     sc.thermal = j.value("thermal", false);
     sc.stressFree = j.value("thermal_strain", std::string("thesis")) == "stress_free";
     const std::string deploymentModel = j.value("deployment_model", std::string("material"));

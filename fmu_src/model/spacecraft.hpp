@@ -15,6 +15,22 @@ namespace orbiflex {
 
 enum class BodyKind { Rigid, PointMass, Beam, Plate };
 
+// A surface the environment acts on (issue 12): a plate's two faces (area
+// l w, normal its own Z), a beam's cylinder (diameter), or a rigid body's flat
+// facets (one-sided: outward normal, area, centre in the body frame).
+struct SurfaceSpec {
+  struct Facet {
+    double area = 0;                                      // m^2
+    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();    // outward, body frame
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();   // m, body frame
+  };
+  bool active = false;
+  double absorbed = 1, specular = 0, diffuse = 0;  // optical coefficients, sum 1
+  double dragCoefficient = 2.2;
+  double diameter = 0;                             // m, a beam's cylinder
+  std::vector<Facet> facets;                       // a rigid body's
+};
+
 struct BodySpec {
   std::string name;
   BodyKind kind = BodyKind::Rigid;
@@ -40,6 +56,7 @@ struct BodySpec {
     double fromLength = 0, toLength = 0, start = 0, duration = 0;  // m, m, s, s
     bool smooth = false;               // sine ramp instead of the thesis's constant rate
   } deploy;
+  SurfaceSpec surface;
 
   bool flexible() const { return kind == BodyKind::Beam || kind == BodyKind::Plate; }
   int modeCount() const {
@@ -48,12 +65,31 @@ struct BodySpec {
   std::vector<std::string> coordinateNames() const;  // P1..Pn, Q1..Qn | H1_1, H1_2, ...
 };
 
+// The environment beyond gravity gradient (issue 12), every part off by default.
+struct EnvironmentSpec {
+  bool solarPressure = false;
+  double solarPressureAt1AU = 4.56e-6;  // N/m^2, P of a perfect absorber at 1 AU
+  bool shadow = true;                   // the Earth's cylindrical shadow switches it off
+  bool drag = false;
+  bool coRotation = false;              // the atmosphere turns with the Earth about the orbit normal
+  double density = -1;                  // kg/m^3, constant; < 0: the exponential table of altitude
+};
+
 struct Spacecraft {
   std::string name, description;
   OrbitElements orbit;
-  Eigen::Vector3d attitude = Eigen::Vector3d::Zero();      // pitch, roll, yaw, rad
-  Eigen::Vector3d attitudeRate = Eigen::Vector3d::Zero();  // rad/s
+  // Attitude coordinates (DESIGN §3): the thesis's pitch, roll, yaw (Euler) or
+  // the quaternion of F_c relative to F_s with omega as generalized speeds.
+  enum class Attitude { Euler, Quaternion } attitudeCoordinates = Attitude::Euler;
+  Eigen::Vector3d attitude = Eigen::Vector3d::Zero();      // initial pitch, roll, yaw, rad
+  Eigen::Vector3d attitudeRate = Eigen::Vector3d::Zero();  // their rates, rad/s
+  // Quaternion mode only: an initial quaternion (w, x, y, z) and omega (F_c, rad/s)
+  // in place of the angles and their rates, when the configuration gives them.
+  bool initialQuaternionGiven = false, initialOmegaGiven = false;
+  Eigen::Vector4d initialQuaternion = Eigen::Vector4d(1, 0, 0, 0);
+  Eigen::Vector3d initialOmega = Eigen::Vector3d::Zero();
   std::vector<BodySpec> bodies;
+  EnvironmentSpec environment;
   bool thermal = false;     // global switch, the thesis's '0'/'1' index (§3.5)
   bool stressFree = false;  // true: thermal shape outside the strain energy (DESIGN §4)
   bool thesisMassRate = false;  // deployment: add the thesis's (m'/m) dT/dq_dot term of Eq. (4.6)
@@ -68,6 +104,7 @@ struct Spacecraft {
     bool fromCentreOfMass = false;  // origin: the system's centre of mass instead of the base joint
   } pointing;
 
+  bool quaternion() const { return attitudeCoordinates == Attitude::Quaternion; }
   bool thermalOn(const BodySpec& b) const { return thermal && b.thermalLength > 0 && b.flexible(); }
 
   // Throws std::invalid_argument naming the field and the value.

@@ -29,9 +29,10 @@ bool elasticTip(OutputKind kind) {
 // Value references of the attitude angles and of the modal coordinates of
 // body k and its ancestors: what a body's orientation and position depend on.
 std::vector<int> chainStates(const Model& model, int firstState, int k) {
-  std::vector<int> deps{firstState, firstState + 1, firstState + 2};
+  std::vector<int> deps;
+  for (int i = 0; i < model.attitudeCount(); ++i) deps.push_back(firstState + i);
   for (int b = k; b >= 0; b = model.joint(b).parent)
-    for (int r = 0; r < model.body(b).modeCount(); ++r) deps.push_back(firstState + model.offset(b) + r);
+    for (int r = 0; r < model.body(b).modeCount(); ++r) deps.push_back(firstState + model.configurationOffset(b) + r);
   return deps;
 }
 
@@ -74,10 +75,11 @@ Variable makeVariable(Binding binding, const std::string& name, const std::strin
   return v;
 }
 
-VariableTable::VariableTable(const Model& model) : n_(model.coordinateCount()) {
+VariableTable::VariableTable(const Model& model)
+    : n_(model.coordinateCount()), nq_(model.configurationCount()) {
   add(makeVariable(Binding::Time, "time", "s", "Simulation time"));
   addStates(model);
-  addInputs();
+  addInputs(model);
   addOutputs(model);
   addParameters(model);
   addDependencies(model);
@@ -89,55 +91,94 @@ int VariableTable::add(Variable v) {
 }
 
 void VariableTable::addStates(const Model& model) {
-  std::vector<std::string> names(kAttitude, kAttitude + 3), units(3, "rad"), descriptions;
-  std::vector<double> nominal(3, kNominalAngle), rateNominal(3, kNominalRate);
-  descriptions = {"Pitch about the orbit normal X_s (Fig. 2-4)", "Roll about Z_1", "Yaw about Y_2"};
+  // Configuration (names, units, nominal values), then the speeds.
+  std::vector<std::string> names, units, descriptions, rateNames, rateUnits, rateDescriptions;
+  std::vector<double> nominal, rateNominal;
+  if (model.quaternion()) {
+    const char* parts[4] = {"w", "x", "y", "z"};
+    for (int i = 0; i < 4; ++i) {
+      names.push_back(std::string("quaternion.") + parts[i]);
+      units.push_back("");
+      descriptions.push_back(std::string("Attitude quaternion of F_c relative to F_s, ") + (i ? "vector part " : "scalar part ") +
+                             parts[i]);
+      nominal.push_back(1.0);
+    }
+    for (int i = 0; i < 3; ++i) {
+      rateNames.push_back(std::string("omega.") + kAxis[i]);
+      rateUnits.push_back("rad/s");
+      rateDescriptions.push_back(std::string("Angular velocity of F_c relative to F_s about its ") + kAxis[i] + " axis");
+      rateNominal.push_back(kNominalRate);
+    }
+  } else {
+    const char* about[3] = {"Pitch about the orbit normal X_s (Fig. 2-4)", "Roll about Z_1", "Yaw about Y_2"};
+    for (int i = 0; i < 3; ++i) {
+      names.push_back(kAttitude[i]);
+      units.push_back("rad");
+      descriptions.push_back(about[i]);
+      nominal.push_back(kNominalAngle);
+      rateNames.push_back(std::string(kAttitude[i]) + "_rate");
+      rateUnits.push_back("rad/s");
+      rateDescriptions.push_back(std::string("Rate of ") + kAttitude[i]);
+      rateNominal.push_back(kNominalRate);
+    }
+  }
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodySpec& b = model.spacecraft().bodies[k];
     const BodyModel& bm = model.body(k);
     const auto coords = b.coordinateNames();
     for (std::size_t r = 0; r < coords.size(); ++r) {
-      names.push_back(b.name + "." + coords[r]);
+      const std::string name = b.name + "." + coords[r];
+      names.push_back(name);
       units.push_back("m");
       descriptions.push_back("Modal coordinate of " + b.name + " (unit tip displacement)");
       nominal.push_back(kNominalModal);
-      const double omega = bm.modalFrequency(r);
-      rateNominal.push_back(kNominalModal * omega);
+      rateNames.push_back(name + "_rate");
+      rateUnits.push_back("m/s");
+      rateDescriptions.push_back("Rate of " + name);
+      rateNominal.push_back(kNominalModal * bm.modalFrequency(r));
     }
   }
+  names.insert(names.end(), rateNames.begin(), rateNames.end());
+  units.insert(units.end(), rateUnits.begin(), rateUnits.end());
+  descriptions.insert(descriptions.end(), rateDescriptions.begin(), rateDescriptions.end());
+  nominal.insert(nominal.end(), rateNominal.begin(), rateNominal.end());
   const Eigen::VectorXd x0 = model.initialState();
   firstState_ = static_cast<int>(vars_.size());
-  for (int i = 0; i < 2 * n_; ++i) {
-    const int c = i % n_;
-    const bool rate = i >= n_;
-    Variable v = makeVariable(Binding::State, names[c] + (rate ? "_rate" : ""), units[c] + (rate ? "/s" : ""),
-                              rate ? "Rate of " + names[c] : descriptions[c], i);
+  for (int i = 0; i < nq_ + n_; ++i) {
+    Variable v = makeVariable(Binding::State, names[i], units[i], descriptions[i], i);
     v.start = x0(i);
-    v.nominal = rate ? rateNominal[c] : nominal[c];
+    v.nominal = nominal[i];
     add(v);
   }
-  for (int i = 0; i < 2 * n_; ++i) {
+  for (int i = 0; i < nq_ + n_; ++i) {
+    const std::string& unit = vars_[firstState_ + i].unit;
     Variable v = makeVariable(Binding::Derivative, "der(" + vars_[firstState_ + i].name + ")",
-                              vars_[firstState_ + i].unit + "/s", "", i);
+                              unit.empty() ? "1/s" : unit + "/s", "", i);
     v.derivativeOf = firstState_ + i;
     add(v);
   }
 }
 
-void VariableTable::addInputs() {
+void VariableTable::addInputs(const Model& model) {
   firstInput_ = static_cast<int>(vars_.size());
   const char* names[6] = {"Q_pitch", "Q_roll", "Q_yaw", "torque_x", "torque_y", "torque_z"};
-  for (int i = 0; i < 6; ++i) {
+  // With a quaternion the generalized torques on the speeds omega are the body-frame torques themselves.
+  for (int i = model.quaternion() ? 3 : 0; i < 6; ++i) {
     add(makeVariable(Binding::Input, names[i], "N.m",
                      i < 3 ? std::string("Generalized control torque on ") + kAttitude[i]
                            : std::string("Body-frame torque on the central body about its ") + kAxis[i - 3] + " axis",
                      i));
   }
+  inputCount_ = static_cast<int>(vars_.size()) - firstInput_;
 }
 
 void VariableTable::addOutputs(const Model& model) {
   add(output("true_anomaly", "rad", "True anomaly theta of the orbit", OutputKind::TrueAnomaly));
   add(output("orbit_count", "", "Orbits flown, (theta - theta_0) / 2 pi", OutputKind::OrbitCount));
+  if (model.quaternion())
+    for (int i = 0; i < 3; ++i)
+      add(output(kAttitude[i], "rad", std::string(i == 0 ? "Pitch about X_s" : i == 1 ? "Roll about Z_1" : "Yaw about Y_2") +
+                 " from the quaternion (Fig. 2-4's sequence; roll in [-90, 90] deg)", OutputKind::AttitudeAngle, 0, i));
   for (int i = 0; i < 3; ++i)
     add(output(std::string("angular_velocity.") + kAxis[i], "rad/s",
                "Librational angular velocity in F_c without the orbital rate (Eq. 3.11)", OutputKind::AngularVelocity, 0, i));
@@ -203,6 +244,21 @@ void VariableTable::addOutputs(const Model& model) {
   for (int i = 0; i < 3; ++i)
     add(output(std::string("angular_momentum.") + kAxis[i], "kg.m2/s",
                "Angular momentum about the centre of mass relative to the orbit, in F_s", OutputKind::AngularMomentum, 0, i));
+  const EnvironmentSpec& env = model.spacecraft().environment;
+  if (model.environmentActive()) {
+    add(output("environment.eclipse", "", "1 in the Earth's cylindrical shadow, else 0", OutputKind::Eclipse));
+    add(output("environment.altitude", "m", "Altitude above the Earth's equatorial radius (Kepler orbit)",
+               OutputKind::Altitude));
+  }
+  if (env.drag) add(output("environment.density", "kg/m3", "Atmospheric density", OutputKind::Density));
+  for (int i = 0; i < 3; ++i) {
+    if (env.solarPressure)
+      add(output(std::string("srp_torque.") + kAxis[i], "N.m", "Solar radiation pressure torque about C^f in F_c",
+                 OutputKind::SolarTorque, 0, i));
+    if (env.drag)
+      add(output(std::string("drag_torque.") + kAxis[i], "N.m", "Aerodynamic drag torque about C^f in F_c",
+                 OutputKind::DragTorque, 0, i));
+  }
   add(output("energy.kinetic", "J", "Kinetic energy relative to the orbiting centre of mass", OutputKind::EnergyKinetic));
   add(output("energy.potential", "J", "Gravity-gradient (Eq. 2.38, less -mu M/R) plus strain energy", OutputKind::EnergyPotential));
   add(output("energy.jacobi", "J", "Jacobi integral T2 - T0 + U (conserved in a circular orbit)", OutputKind::EnergyJacobi));
@@ -268,11 +324,13 @@ void VariableTable::addParameters(const Model& model) {
 }
 
 void VariableTable::addDependencies(const Model& model) {
-  std::vector<int> allStates, positions, allInputs, modal, allParams, orbitParams;
-  for (int i = 0; i < 2 * n_; ++i) allStates.push_back(firstState_ + i);
-  for (int i = 0; i < n_; ++i) positions.push_back(firstState_ + i);
-  for (int i = 0; i < 6; ++i) allInputs.push_back(firstInput_ + i);
-  for (int i = 3; i < n_; ++i) modal.push_back(firstState_ + i);
+  std::vector<int> allStates, positions, allInputs, modal, allParams, orbitParams, attitudeStates;
+  const int na = model.attitudeCount();  // attitude coordinates: 3 angles or 4 quaternion components
+  for (int i = 0; i < nq_ + n_; ++i) allStates.push_back(firstState_ + i);
+  for (int i = 0; i < nq_; ++i) positions.push_back(firstState_ + i);
+  for (int i = 0; i < inputCount_; ++i) allInputs.push_back(firstInput_ + i);
+  for (int i = na; i < nq_; ++i) modal.push_back(firstState_ + i);
+  for (int i = 0; i < na; ++i) attitudeStates.push_back(firstState_ + i);
   for (int vr = 0; vr < static_cast<int>(vars_.size()); ++vr)
     if (vars_[vr].binding == Binding::Parameter) {
       allParams.push_back(vr);
@@ -284,15 +342,18 @@ void VariableTable::addDependencies(const Model& model) {
     a.insert(a.end(), b.begin(), b.end());
     return a;
   };
-  const int rate0 = firstState_ + n_;
+  const int rate0 = firstState_ + nq_;
   // Thermal shapes follow the sun (Eq. 2.17): the deformation then depends on the attitude too.
   bool thermal = false;
   for (int k = 0; k < model.bodyCount(); ++k) thermal = thermal || model.body(k).thermalCount() > 0;
   for (Variable& v : vars_) {
     std::vector<int> extraParams = allParams;
     if (v.binding == Binding::Derivative) {
-      if (v.index < n_) {
-        v.dependencies = {firstState_ + n_ + v.index};  // der(q) = q_dot
+      if (v.index < na && model.quaternion()) {  // 1/2 q ⊗ omega
+        v.dependencies = join(attitudeStates, {rate0, rate0 + 1, rate0 + 2});
+        extraParams.clear();
+      } else if (v.index < nq_) {
+        v.dependencies = {rate0 + v.index - (nq_ - n_)};  // der(q) = q_dot
         extraParams.clear();
       } else {
         v.dependencies = join(allStates, allInputs);
@@ -301,10 +362,13 @@ void VariableTable::addDependencies(const Model& model) {
       switch (v.output) {
         case OutputKind::TrueAnomaly:
         case OutputKind::OrbitCount: v.dependencies = {}; extraParams = orbitParams; break;
+        case OutputKind::AttitudeAngle: v.dependencies = attitudeStates; extraParams.clear(); break;
         case OutputKind::AngularVelocity:
-          // Eq. (3.11): x: roll, yaw, pitch_d, roll_d; y: roll, pitch_d, yaw_d; z as x.
-          v.dependencies = v.i == 1 ? std::vector<int>{firstState_ + 1, rate0, rate0 + 2}
-                                    : std::vector<int>{firstState_ + 1, firstState_ + 2, rate0, rate0 + 1};
+          // Eq. (3.11): x: roll, yaw, pitch_d, roll_d; y: roll, pitch_d, yaw_d; z as x. Quaternion: omega itself.
+          if (model.quaternion()) v.dependencies = {rate0 + v.i};
+          else
+            v.dependencies = v.i == 1 ? std::vector<int>{firstState_ + 1, rate0, rate0 + 2}
+                                      : std::vector<int>{firstState_ + 1, firstState_ + 2, rate0, rate0 + 1};
           extraParams.clear();
           break;
         case OutputKind::AngularAcceleration:
@@ -314,7 +378,12 @@ void VariableTable::addDependencies(const Model& model) {
         case OutputKind::SlewPower: v.dependencies = join(allStates, allInputs); break;
         case OutputKind::SunCosine: v.dependencies = chainStates(model, firstState_, model.joint(v.index).parent); break;
         case OutputKind::SlewAngle:
+        case OutputKind::Eclipse:
+        case OutputKind::Altitude:
+        case OutputKind::Density:
         case OutputKind::DeployLength: v.dependencies = {}; break;
+        case OutputKind::SolarTorque:
+        case OutputKind::DragTorque: v.dependencies = positions; break;
         case OutputKind::FltMass: v.dependencies = positions; break;
         case OutputKind::FltForce: v.dependencies = allStates; break;
         case OutputKind::Pointing: {
@@ -331,7 +400,8 @@ void VariableTable::addDependencies(const Model& model) {
           const BodyModel& bm = model.body(v.index);
           const int row = tipRow(v.output);
           for (int r = 0; r < bm.modeCount(); ++r)
-            if (std::abs(bm.tipShape()(row, r)) > 1e-12) v.dependencies.push_back(firstState_ + model.offset(v.index) + r);
+            if (std::abs(bm.tipShape()(row, r)) > 1e-12)
+              v.dependencies.push_back(firstState_ + model.configurationOffset(v.index) + r);
           // the thermal part follows the body's orientation to the sun and its l* and length
           const bool thermalPart = bm.thermalCount() > 0 && !elasticTip(v.output);
           if (thermalPart) v.dependencies = join(v.dependencies, chainStates(model, firstState_, model.joint(v.index).parent));
@@ -388,11 +458,12 @@ double& parameter(Spacecraft& sc, const Variable& v) {
 }
 
 template <class S>
-S outputValue(const Model& model, const DataT<S>& d, const VectorX<S>& x, const Variable& v) {
+S outputValue(const Model& model, const DataT<S>& d, const Variable& v) {
   using Vector3 = Vec3<S>;
   switch (v.output) {
     case OutputKind::TrueAnomaly: return d.orbit.theta;
     case OutputKind::OrbitCount: return (d.orbit.theta - model.spacecraft().orbit.trueAnomalyStart) / (2 * M_PI);
+    case OutputKind::AttitudeAngle: return eulerAngles(d.attitudeMatrix)(v.i);
     case OutputKind::AngularVelocity: return d.omegaLib(v.i);
     case OutputKind::AngularAcceleration: return d.omegaLibDot(v.i);
     case OutputKind::AngularAccelerationMicroG: return d.omegaLibDot(v.i) / kMicroG;
@@ -418,7 +489,7 @@ S outputValue(const Model& model, const DataT<S>& d, const VectorX<S>& x, const 
       const BodyStateT<S>& tip = d.body[pt.tip];
       const Vector3 local = model.body(pt.tip).tipPoint() + model.body(pt.tip).tipShape() * tip.zeta;
       const Vector3 origin = pt.fromCentreOfMass ? d.cm : d.body[pt.base].o;
-      const Vector3 s = attitudeMatrix(x(0), x(1), x(2)) * (tip.o + tip.C * local - origin);
+      const Vector3 s = d.attitudeMatrix * (tip.o + tip.C * local - origin);
       const Vector3 error = pt.target - s;  // Eq. (4.5)
       return v.i < 3 ? error(v.i) : error.norm();
     }
@@ -435,6 +506,11 @@ S outputValue(const Model& model, const DataT<S>& d, const VectorX<S>& x, const 
     }
     case OutputKind::CentreOfMassShift: return d.cm(v.i) - model.undeformedCentreOfMass()(v.i);
     case OutputKind::SystemInertia: return d.inertiaSys(v.i, v.j);
+    case OutputKind::Eclipse: return S(d.environment.eclipse ? 1.0 : 0.0);
+    case OutputKind::Altitude: return S(d.environment.altitude);
+    case OutputKind::Density: return S(d.environment.density);
+    case OutputKind::SolarTorque: return d.solarTorque(v.i);
+    case OutputKind::DragTorque: return d.dragTorque(v.i);
     case OutputKind::EnergyKinetic: return d.kinetic;
     case OutputKind::EnergyPotential: return d.potentialGravity + d.potentialElastic;
     case OutputKind::EnergyJacobi: return d.kinetic2 - d.kinetic0 + d.potentialGravity + d.potentialElastic;
@@ -442,7 +518,7 @@ S outputValue(const Model& model, const DataT<S>& d, const VectorX<S>& x, const 
   return 0;
 }
 
-template double outputValue(const Model&, const Data&, const Eigen::VectorXd&, const Variable&);
-template DualNumber outputValue(const Model&, const DataT<DualNumber>&, const VectorX<DualNumber>&, const Variable&);
+template double outputValue(const Model&, const Data&, const Variable&);
+template DualNumber outputValue(const Model&, const DataT<DualNumber>&, const Variable&);
 
 }  // namespace orbiflex

@@ -15,10 +15,11 @@ namespace orbiflex {
 enum class Binding { Time, State, Derivative, Input, Output, Parameter };
 
 enum class OutputKind {
-  TrueAnomaly, OrbitCount, AngularVelocity, AngularAcceleration, AngularAccelerationMicroG, TipY, TipZ, PlateTip,
+  TrueAnomaly, OrbitCount, AttitudeAngle, AngularVelocity, AngularAcceleration, AngularAccelerationMicroG, TipY, TipZ, PlateTip,
   TipElasticY, TipElasticZ, PlateTipElastic,
   CentreAcceleration, CentreOfMassShift, SystemInertia, EnergyKinetic, EnergyPotential, EnergyJacobi,
-  SunCosine, SlewAngle, SlewTorque, SlewPower, Pointing, FltMass, FltForce, AngularMomentum, DeployLength
+  SunCosine, SlewAngle, SlewTorque, SlewPower, Pointing, FltMass, FltForce, AngularMomentum, DeployLength,
+  Eclipse, Altitude, Density, SolarTorque, DragTorque
 };
 
 // Which field of the Spacecraft a parameter is.
@@ -52,27 +53,27 @@ class VariableTable {
  public:
   explicit VariableTable(const Model& model);
   const std::vector<Variable>& all() const { return vars_; }
-  int stateCount() const { return 2 * n_; }
-  int inputCount() const { return 6; }
+  int stateCount() const { return nq_ + n_; }
+  int inputCount() const { return inputCount_; }
 
  private:
   int add(Variable v);
   void addStates(const Model& model);
-  void addInputs();
+  void addInputs(const Model& model);
   void addOutputs(const Model& model);
   void addParameters(const Model& model);
   void addDependencies(const Model& model);
   std::vector<Variable> vars_;
-  int n_ = 0;
-  int firstState_ = 0, firstInput_ = 0;
+  int n_ = 0, nq_ = 0;  // speeds, configuration
+  int firstState_ = 0, firstInput_ = 0, inputCount_ = 0;
 };
 
 // The spacecraft number a parameter stands for.
 double& parameter(Spacecraft& sc, const Variable& v);
 inline double parameter(const Spacecraft& sc, const Variable& v) { return parameter(const_cast<Spacecraft&>(sc), v); }
-// An output's value from the last evaluation (data) at the state x; with
+// An output's value from the last evaluation (data); with
 // dual numbers, its directional derivative too. Instantiated for double and DualNumber.
 template <class S>
-S outputValue(const Model& model, const DataT<S>& data, const VectorX<S>& x, const Variable& v);
+S outputValue(const Model& model, const DataT<S>& data, const Variable& v);
 
 }  // namespace orbiflex

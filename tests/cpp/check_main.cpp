@@ -7,6 +7,7 @@
 //   jacobian CONFIG.json [SAMPLES]    directional derivatives by automatic differentiation
 //                                     vs central differences and vs the Lagrangian's M
 //   tangent-bench CONFIG.json         microseconds and allocations per directional derivative
+//   loads CONFIG.json [SAMPLES]       the environment's generalized forces vs the virtual work of the load
 //   slew T0 A0 T1 A1 ... at T ...     a table slew's angle, rate and acceleration
 #include <Eigen/Dense>
 #include <atomic>
@@ -20,6 +21,7 @@
 
 #include "model/dual.hpp"
 #include "model/dynamics.hpp"
+#include "model/environment.hpp"
 #include "model/linearization.hpp"
 #include "model/model.hpp"
 #include "model/modes.hpp"
@@ -378,17 +380,71 @@ void randomState(const Model& model, std::mt19937& rng, VectorXd& q, VectorXd& q
   t = model.spacecraft().orbit.period * 0.5 * (1.0 + u(rng));
 }
 
+// A quaternion model's Euler twin: the same spacecraft in pitch, roll, yaw,
+// for the slow Lagrangian path, which differentiates Euler angles.
+Spacecraft eulerTwin(const Model& model) {
+  Spacecraft sc = model.spacecraft();
+  sc.attitudeCoordinates = Spacecraft::Attitude::Euler;
+  return sc;
+}
+
+// A random state x = (configuration, speeds) of the model and inputs: the
+// Euler twin's random state, and for a quaternion model its quaternion
+// (deliberately not of unit norm: the equations must not see the norm) and
+// omega = E(roll, yaw) alpha_dot. Returns the twin's (q, q_dot) too.
+void randomStateOf(const Model& model, const Model& euler, std::mt19937& rng, VectorXd& x, VectorXd& q, VectorXd& qd,
+                   Inputs& in, double& t) {
+  randomState(euler, rng, q, qd, in, t);
+  const int n = model.coordinateCount(), nq = model.configurationCount();
+  x.resize(nq + n);
+  if (!model.quaternion()) {
+    x << q, qd;
+    return;
+  }
+  std::uniform_real_distribution<double> scale(0.8, 1.25);
+  x.head<4>() = scale(rng) * matrixQuaternion(attitudeMatrix(q(0), q(1), q(2)));
+  x.segment(4, n - 3) = q.tail(n - 3);
+  x.segment<3>(nq) = eulerRateMatrix(q(1), q(2)) * qd.head<3>();
+  x.tail(n - 3) = qd.tail(n - 3);
+}
+
+// The slow equations of the model in its own speeds. For a quaternion model,
+// Kane's equations in u = W q_dot with W = diag(E, 1) from the Euler twin's
+// Lagrange equations M_e q_dd = rhs_e: q_dd = W^-1 u_d - W^-1 W_d q_dot, so
+//   M_u = W^-T M_e W^-1,  rhs_u = W^-T (rhs_e + M_e W^-1 W_d q_dot)
+// (only the attitude block of W moves: E_d alpha_dot), and the twin's
+// generalized torques are E^T times the quaternion model's.
+void slowSpeedEquations(const Model& model, const Model& euler, double t, const VectorXd& q, const VectorXd& qd,
+                        const Inputs& in, MatrixXd& M, VectorXd& rhs) {
+  if (!model.quaternion()) return slowEquations(model, t, q, qd, in, M, rhs);
+  const int n = model.coordinateCount();
+  const Mat3<double> E = eulerRateMatrix(q(1), q(2)), Einv = E.inverse();
+  Inputs twin = in;
+  twin.generalizedTorque = E.transpose() * in.generalizedTorque;
+  MatrixXd Me;
+  VectorXd rhsE;
+  slowEquations(euler, t, q, qd, twin, Me, rhsE);
+  MatrixXd Winv = MatrixXd::Identity(n, n);
+  Winv.topLeftCorner<3, 3>() = Einv;
+  VectorXd bias = VectorXd::Zero(n);
+  bias.head<3>() = Einv * (eulerRateMatrixDot(q(1), q(2), qd(1), qd(2)) * qd.head<3>());
+  M = Winv.transpose() * Me * Winv;
+  rhs = Winv.transpose() * (rhsE + Me * bias);
+}
+
 int lagrangianCheck(const Model& model, int samples) {
   std::mt19937 rng(20261212);
   Data data(model);
+  const Model euler(eulerTwin(model));
+  const int n = model.coordinateCount(), nq = model.configurationCount();
   for (int sample = 0; sample < samples; ++sample) {
-    VectorXd q, qd, rhsSlow;
+    VectorXd x, q, qd, rhsSlow;
     MatrixXd Mslow;
     Inputs in;
     double t;
-    randomState(model, rng, q, qd, in, t);
-    const bool ok = evaluate(model, data, t, q, qd, in);
-    slowEquations(model, t, q, qd, in, Mslow, rhsSlow);
+    randomStateOf(model, euler, rng, x, q, qd, in, t);
+    const bool ok = evaluate(model, data, t, x.head(nq), x.tail(n), in);
+    slowSpeedEquations(model, euler, t, q, qd, in, Mslow, rhsSlow);
     // Dimensionless comparison: M_ij / sqrt(M_ii M_jj) and rhs_i / sqrt(M_ii).
     const VectorXd scale = Mslow.diagonal().cwiseSqrt().cwiseInverse();
     const MatrixXd dM = scale.asDiagonal() * (data.massQ - Mslow) * scale.asDiagonal();
@@ -408,13 +464,15 @@ int lagrangianCheck(const Model& model, int samples) {
 int allocationCheck(const Model& model) {
   std::mt19937 rng(7);
   Data data(model);
-  VectorXd q, qd;
+  const Model euler(eulerTwin(model));
+  const int n = model.coordinateCount(), nq = model.configurationCount();
+  VectorXd x, q, qd;
   Inputs in;
   double t;
-  randomState(model, rng, q, qd, in, t);
-  evaluate(model, data, t, q, qd, in);
+  randomStateOf(model, euler, rng, x, q, qd, in, t);
+  evaluate(model, data, t, x.head(nq), x.tail(n), in);
   const long before = gAllocations.load();
-  for (int i = 0; i < 100; ++i) evaluate(model, data, t + i, q, qd, in);
+  for (int i = 0; i < 100; ++i) evaluate(model, data, t + i, x.head(nq), x.tail(n), in);
   std::printf("{\"allocations_per_evaluation\": %.3f}\n", (gAllocations.load() - before) / 100.0);
   return 0;
 }
@@ -422,12 +480,14 @@ int allocationCheck(const Model& model) {
 int benchmark(const Model& model, int reps) {
   std::mt19937 rng(11);
   Data data(model);
-  VectorXd q, qd;
+  const Model euler(eulerTwin(model));
+  const int n = model.coordinateCount(), nq = model.configurationCount();
+  VectorXd x, q, qd;
   Inputs in;
   double t;
-  randomState(model, rng, q, qd, in, t);
+  randomStateOf(model, euler, rng, x, q, qd, in, t);
   const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < reps; ++i) evaluate(model, data, t + 1e-3 * i, q, qd, in);
+  for (int i = 0; i < reps; ++i) evaluate(model, data, t + 1e-3 * i, x.head(nq), x.tail(n), in);
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / reps;
   std::printf("{\"coordinates\": %d, \"microseconds_per_evaluation\": %.3f}\n", model.coordinateCount(), us);
   return 0;
@@ -437,22 +497,22 @@ int benchmark(const Model& model, int reps) {
 // TangentModel's stateDerivative() then `outputs`.
 VectorXd plantFunction(const Model& model, Data& data, const std::vector<const Variable*>& outputs, double t,
                        const VectorXd& x, const Inputs& in) {
-  const int n = model.coordinateCount();
-  if (!evaluate(model, data, t, x.head(n), x.tail(n), in)) throw std::runtime_error("evaluation failed");
+  const int n = model.coordinateCount(), nx = static_cast<int>(x.size());
+  if (!evaluate(model, data, t, x.head(nx - n), x.tail(n), in)) throw std::runtime_error("evaluation failed");
   reducedDynamics(model, data);
-  VectorXd y(2 * n + outputs.size());
-  y << x.tail(n), data.qdd, VectorXd::Zero(outputs.size());
-  for (std::size_t i = 0; i < outputs.size(); ++i) y(2 * n + i) = outputValue(model, data, x, *outputs[i]);
+  VectorXd y(nx + outputs.size());
+  y << data.configurationRate, data.qdd, VectorXd::Zero(outputs.size());
+  for (std::size_t i = 0; i < outputs.size(); ++i) y(nx + i) = outputValue(model, data, *outputs[i]);
   return y;
 }
 
-// Unit direction j of (x, u): a state for j < 2n, else an input.
-void unitDirection(int n, int j, double size, VectorXd& dx, Inputs& du) {
-  dx.setZero(2 * n);
+// Unit direction j of (x, u): a state for j < nx, else an input.
+void unitDirection(int nx, int j, double size, VectorXd& dx, Inputs& du) {
+  dx.setZero(nx);
   du = Inputs{};
-  if (j < 2 * n) dx(j) = size;
-  else if (j < 2 * n + 3) du.generalizedTorque(j - 2 * n) = size;
-  else du.bodyTorque(j - 2 * n - 3) = size;
+  if (j < nx) dx(j) = size;
+  else if (j < nx + 3) du.generalizedTorque(j - nx) = size;
+  else du.bodyTorque(j - nx - 3) = size;
 }
 
 // Exact directional derivatives along every state and input against
@@ -472,7 +532,8 @@ void unitDirection(int n, int j, double size, VectorXd& dx, Inputs& du) {
 int jacobianCheck(const Model& model, int samples) {
   std::mt19937 rng(20261213);
   const VariableTable table(model);
-  const int n = model.coordinateCount(), nx = 2 * n, nk = nx + 6;
+  const int n = model.coordinateCount(), nx = model.configurationCount() + n, nk = nx + 6;
+  const Model euler(eulerTwin(model));
   std::vector<const Variable*> outputs;
   VectorXd nominal = VectorXd::Ones(nk);
   std::vector<std::string> rowName(nx), colName(nk);
@@ -495,12 +556,10 @@ int jacobianCheck(const Model& model, int samples) {
   Data data(model);
   TangentModel tangent(model);
   for (int sample = 0; sample < samples; ++sample) {
-    VectorXd q, qd, dx;
+    VectorXd x, q, qd, dx;
     Inputs in, du;
     double t;
-    randomState(model, rng, q, qd, in, t);
-    VectorXd x(nx);
-    x << q, qd;
+    randomStateOf(model, euler, rng, x, q, qd, in, t);
     MatrixXd ad(m, nk), fd(m, nk);
     const VectorXd f0 = plantFunction(model, data, outputs, t, x, in);
     VectorXd magnitude = VectorXd::Zero(m);  // F_i
@@ -510,12 +569,12 @@ int jacobianCheck(const Model& model, int samples) {
     bool ok = true;
     for (int j = 0; j < nk; ++j) {
       const double h = 1e-3 * std::max(nominal(j), j < nx ? std::abs(x(j)) : 1.0);
-      unitDirection(n, j, 1.0, dx, du);
+      unitDirection(nx, j, 1.0, dx, du);
       ok = tangent.directional(model, t, x, in, dx, du) && ok;
       ad.col(j).head(nx) = tangent.stateDerivative();
       for (std::size_t i = 0; i < outputs.size(); ++i) ad(nx + i, j) = tangent.output(model, *outputs[i]);
       auto centralDifference = [&](double step) {
-        unitDirection(n, j, step, dx, du);
+        unitDirection(nx, j, step, dx, du);
         Inputs plus = in, minus = in;
         plus.generalizedTorque += du.generalizedTorque;
         plus.bodyTorque += du.bodyTorque;
@@ -550,10 +609,10 @@ int jacobianCheck(const Model& model, int samples) {
     // M (d q_dd / d Q_i) = e_i with the Lagrangian's M.
     MatrixXd Mslow;
     VectorXd rhsSlow;
-    slowEquations(model, t, q, qd, in, Mslow, rhsSlow);
+    slowSpeedEquations(model, euler, t, q, qd, in, Mslow, rhsSlow);
     double inputError = 0;
     for (int i = 0; i < 3; ++i) {
-      unitDirection(n, nx + i, 1.0, dx, du);
+      unitDirection(nx, nx + i, 1.0, dx, du);
       tangent.directional(model, t, x, in, dx, du);
       const VectorXd residual = Mslow * tangent.stateDerivative().tail(n) - VectorXd::Unit(n, i);
       inputError = std::max(inputError, residual.cwiseAbs().maxCoeff());
@@ -572,20 +631,19 @@ int tangentBenchmark(const Model& model) {
   std::mt19937 rng(11);
   const VariableTable table(model);
   TangentModel tangent(model);
-  const int n = model.coordinateCount();
-  VectorXd q, qd, dx;
+  const int n = model.coordinateCount(), nx = model.configurationCount() + n;
+  const Model euler(eulerTwin(model));
+  VectorXd x, q, qd, dx;
   Inputs in, du;
   double t;
-  randomState(model, rng, q, qd, in, t);
-  VectorXd x(2 * n);
-  x << q, qd;
-  unitDirection(n, 1, 1.0, dx, du);
+  randomStateOf(model, euler, rng, x, q, qd, in, t);
+  unitDirection(nx, 1, 1.0, dx, du);
   tangent.directional(model, t, x, in, dx, du);
   const int reps = 5000;
   const long before = gAllocations.load();
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < reps; ++i) {
-    unitDirection(n, i % (2 * n + 6), 1.0, dx, du);
+    unitDirection(nx, i % (nx + 6), 1.0, dx, du);
     tangent.directional(model, t + 1e-3 * i, x, in, dx, du);
   }
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / reps;
@@ -597,6 +655,140 @@ int tangentBenchmark(const Model& model) {
   std::printf("{\"coordinates\": %d, \"microseconds_per_direction\": %.3f, \"allocations_per_direction\": %.3f, "
               "\"allocations_all_outputs\": %ld, \"sink\": %g}\n",
               n, us, static_cast<double>(allocations) / reps, gAllocations.load() - beforeOutputs, sink);
+  return 0;
+}
+
+// The environment's load per unit area (plate), length (beam) or on a facet
+// (rigid, area included), body frame, written out per element from the
+// flat-element and cylinder formulas of environment.hpp.
+Eigen::Vector3d elementLoad(const SurfaceSpec& f, BodyKind kind, const Eigen::Vector3d& s, const Eigen::Vector3d& w,
+                            const Eigen::Vector3d& normal, double area, const EnvironmentState& env) {
+  const double q = 0.5 * env.density * f.dragCoefficient;
+  Eigen::Vector3d F = Eigen::Vector3d::Zero();
+  if (kind == BodyKind::Beam) {
+    const Eigen::Vector3d a = Eigen::Vector3d::UnitX(), sn = s - s.dot(a) * a;
+    const double sinG = sn.norm();
+    F -= env.pressure * f.diameter *
+         ((f.absorbed + f.diffuse) * sinG * s + 4.0 / 3.0 * f.specular * sinG * sn + M_PI / 6.0 * f.diffuse * sn);
+    F -= q * f.diameter * w.cross(a).norm() * w;
+    return F;
+  }
+  Eigen::Vector3d n = normal;
+  if (kind == BodyKind::Plate && n.dot(s) < 0) n = -n;  // the lit face
+  const double c = n.dot(s);
+  if (c > 0) F -= env.pressure * area * c * ((1 - f.specular) * s + 2 * (f.specular * c + f.diffuse / 3) * n);
+  const double windward = kind == BodyKind::Plate ? std::abs(normal.dot(w)) : normal.dot(w);
+  if (windward > 0) F -= q * area * windward * w;
+  return F;
+}
+
+// The environment's generalized forces of the fast assembly (the right-hand
+// side with the environment less the one without) against the virtual work
+// of the distributed load: each material point of a plate or beam carries
+// its share (its mass times the area or length per unit mass) of the load,
+// each facet its own, Q_j = Σ F_i . d(v_i - v_cm)/d(q_dot_j) by central
+// differences in q_dot (exact: v is linear in q_dot); and the torque
+// outputs against Σ (r_i - r_cm) x F_i.
+int loadsCheck(const Model& model, int samples) {
+  std::mt19937 rng(20261214);
+  Spacecraft quiet = model.spacecraft();
+  quiet.environment.solarPressure = quiet.environment.drag = false;
+  const Model without(quiet);
+  Data data(model), bare(without);
+  const int n = model.coordinateCount();
+  const OrbitAD orb{model.orbit(), model.spacecraft().orbit};
+  for (int sample = 0; sample < samples; ++sample) {
+    VectorXd q, qd;
+    Inputs in;
+    double t;
+    randomState(model, rng, q, qd, in, t);
+    evaluate(model, data, t, q, qd, in);
+    evaluate(without, bare, t, q, qd, in);
+    const VectorXd fast = data.rhs - bare.rhs;
+    const EnvironmentState& env = data.environment;
+    std::vector<Mat3<double>> C;
+    std::vector<Vec3<double>> o;
+    std::vector<VecS<double>> zeta;
+    bodyFrames(model, orb, q, t, C, o, zeta);
+    const Eigen::Vector3d wind = data.attitudeMatrix.transpose() * env.wind;  // F_c
+    // loads (F_c) at material points and facets: body k, index of the node (or -1), facet position
+    struct Point { int body, node; Eigen::Vector3d local, force; };
+    std::vector<Point> points;
+    int first = 0;
+    std::vector<int> firstNode(model.bodyCount());
+    for (int k = 0; k < model.bodyCount(); ++k) {
+      const BodyModel& bm = model.body(k);
+      const BodySpec& spec = model.spacecraft().bodies[k];
+      firstNode[k] = first;
+      first += static_cast<int>(bm.nodeMass().size());
+      if (!spec.surface.active) continue;
+      const Eigen::Vector3d s = C[k].transpose() * data.sun, w = C[k].transpose() * wind;
+      if (spec.kind == BodyKind::Rigid) {
+        for (const SurfaceSpec::Facet& f : spec.surface.facets)
+          points.push_back({k, -1, f.position, C[k] * elementLoad(spec.surface, spec.kind, s, w, f.normal, f.area, env)});
+        continue;
+      }
+      const double perMass = (spec.kind == BodyKind::Plate ? bm.width() : 1.0) / bm.lineDensity();
+      const Eigen::Vector3d load = elementLoad(spec.surface, spec.kind, s, w, Eigen::Vector3d::UnitZ(), 1.0, env);
+      for (std::size_t i = 0; i < bm.nodeMass().size(); ++i)
+        points.push_back({k, firstNode[k] + static_cast<int>(i), Eigen::Vector3d::Zero(),
+                          C[k] * (bm.nodeMass()[i] * perMass * load)});
+    }
+    // Power of the loads on the motion relative to C^f at speeds qd.
+    auto power = [&](const VectorXd& rates, Eigen::Vector3d* torque) {
+      const NodeMotion<double> nodes = nodeMotion(model, orb, q, rates, t, false);
+      Eigen::Vector3d vcm = Eigen::Vector3d::Zero(), rcm = Eigen::Vector3d::Zero();
+      for (std::size_t i = 0; i < nodes.m.size(); ++i) {
+        vcm += nodes.m[i] * nodes.v[i];
+        rcm += nodes.m[i] * nodes.r[i];
+      }
+      vcm /= model.totalMass();
+      rcm /= model.totalMass();
+      using D = Dual<double>;
+      VecS<D> qD(n);
+      for (int i = 0; i < n; ++i) qD(i) = D(q(i), rates(i));
+      std::vector<Mat3<D>> CD;
+      std::vector<Vec3<D>> oD;
+      std::vector<VecS<D>> zD;
+      bodyFrames(model, orb, qD, D(t, 1.0), CD, oD, zD);
+      const Vec3<double> omega = eulerRateMatrix(q(1), q(2)) * Vec3<double>(rates(0) + orb.thetaDot(orb.theta(t)), rates(1), rates(2));
+      double P = 0;
+      if (torque) torque->setZero();
+      for (const Point& p : points) {
+        Eigen::Vector3d r, v;
+        if (p.node >= 0) {
+          r = nodes.r[p.node];
+          v = nodes.v[p.node];
+        } else {
+          const Vec3<D> x = oD[p.body] + CD[p.body] * p.local.cast<D>();
+          for (int a = 0; a < 3; ++a) {
+            r(a) = x(a).v;
+            v(a) = x(a).d;
+          }
+          v += omega.cross(r);
+        }
+        P += p.force.dot(v - vcm);
+        if (torque) *torque += (r - rcm).cross(p.force);
+      }
+      return P;
+    };
+    VectorXd slow(n);
+    const double h = 1e-3;
+    for (int j = 0; j < n; ++j) {
+      VectorXd plus = qd, minus = qd;
+      plus(j) += h;
+      minus(j) -= h;
+      slow(j) = (power(plus, nullptr) - power(minus, nullptr)) / (2 * h);
+    }
+    Eigen::Vector3d torque;
+    power(qd, &torque);
+    const Eigen::Vector3d fastTorque = data.solarTorque + data.dragTorque;
+    const double scale = slow.cwiseAbs().maxCoeff();
+    std::printf("{\"sample\": %d, \"eclipse\": %s, \"force_error\": %.3e, \"largest\": %.6e, \"torque_error\": %.3e, "
+                "\"torque\": %.6e}\n",
+                sample, env.eclipse ? "true" : "false", (fast - slow).cwiseAbs().maxCoeff() / scale, scale,
+                (fastTorque - torque).norm() / torque.norm(), torque.norm());
+  }
   return 0;
 }
 
@@ -650,6 +842,7 @@ int main(int argc, char** argv) {
     if (what == "bench") return check::benchmark(model, argc > 3 ? std::atoi(argv[3]) : 20000);
     if (what == "jacobian") return check::jacobianCheck(model, argc > 3 ? std::atoi(argv[3]) : 2);
     if (what == "tangent-bench") return check::tangentBenchmark(model);
+    if (what == "loads") return check::loadsCheck(model, argc > 3 ? std::atoi(argv[3]) : 3);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;

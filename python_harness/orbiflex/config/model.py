@@ -10,6 +10,8 @@ free-free, x in [-l/2, l/2].  A plate spans y in [-w/2, w/2] and deflects along 
 A thermal block gives l* directly, as L* = l / l* (§4.3.2) or from the material (Eqs. 2.16, 2.19);
 a slew is Eq. (4.4) in time or a table splined with zero end rates (§4.4); a deployment's
 ``length`` and ``mass`` are the deployed values, the stowed part at the root (§4.5).
+``attitude: quaternion``, an ``environment`` and a body's ``surface`` (issue 12) appear in the
+normalized form only when given, so the thesis's configurations normalize as before.
 """
 
 import math
@@ -25,7 +27,7 @@ from ..errors import ConfigError
 from .reading import configuration_error, parse_config_text, read_config_text
 from .fields import (Flag, Fraction, Name, NonNegative, Number, Positive, Text, Vector, check_choice, check_integer,
                      check_number, check_string, check_vector, choice_type, describe, invalid, nearest_hint,
-                     number_type, zeros)
+                     number_type, vector_type, zeros)
 from .thermal import SOLAR_FLUX, beam_reference_length, plate_reference_length
 
 BODY_KINDS = ("rigid", "point_mass", "beam", "plate")
@@ -39,12 +41,16 @@ DeployProfile = choice_type(("constant_rate", "sine_ramp"))
 PointingOrigin = choice_type(("base", "centre_of_mass"))
 ThermalStrain = choice_type(("thesis", "stress_free"))
 DeploymentModel = choice_type(("material", "thesis", "thesis_appendage", "thesis_flexible"))
+AttitudeCoordinates = choice_type(("euler", "quaternion"))
+#: How far from 1 the norm of a given initial quaternion may be (the digits a user types); it is normalized.
+QUATERNION_NORM_TOLERANCE = 1e-6
 # Order of the keys in a normalized body.
 _BODY_KEYS = ("name", "kind", "parent", "mass", "inertia", "cm", "attach", "orientation", "length", "width",
               "frequency", "EI", "D", "poisson", "modes", "damping", "initial", "thermal", "slew", "deploy")
 # A slew rotates a body relative to its parent and a deployment extends it out of it: the central body has neither.
 _FIRST_BODY_FORBIDDEN_KEYS = ("attach", "orientation", "slew", "deploy")
-_KIND_KEY_REASONS = {("point_mass", "slew"): "a point has no orientation to slew"}
+_KIND_KEY_REASONS = {("point_mass", "slew"): "a point has no orientation to slew",
+                     ("point_mass", "surface"): "a point has no surface for the environment to act on"}
 
 
 class Block(BaseModel):
@@ -128,9 +134,33 @@ class Attitude(Block):
     pitch_rate: Number = Field(0.0, description="deg/s")
     roll_rate: Number = Field(0.0, description="deg/s")
     yaw_rate: Number = Field(0.0, description="deg/s")
+    quaternion: Optional[vector_type(4)] = Field(None, description="-, (w, x, y, z) of F_c relative to F_s, in place "
+                                                                   "of pitch, roll, yaw (attitude: quaternion)")
+    omega: Optional[Vector] = Field(None, description="deg/s, angular velocity of F_c relative to F_s in F_c, in "
+                                                      "place of the angles' rates (attitude: quaternion)")
+
+    @model_validator(mode="after")
+    def _one_attitude(self):
+        for given, instead in (("quaternion", ("pitch", "roll", "yaw")),
+                               ("omega", ("pitch_rate", "roll_rate", "yaw_rate"))):
+            both = [key for key in instead if key in self.model_fields_set]
+            if getattr(self, given) is not None and both:
+                raise invalid(f"replaces {', '.join(both)}: give one or the other (got both)", given)
+        if self.quaternion is not None:
+            norm = math.sqrt(sum(c * c for c in self.quaternion))
+            if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
+                raise invalid(f"must be a unit quaternion, norm 1 within {QUATERNION_NORM_TOLERANCE:g} (got "
+                              f"{self.quaternion!r}, norm {norm:.9g})", "quaternion")
+        return self
 
     def to_core(self):
-        return {key: math.radians(getattr(self, key)) for key in type(self).model_fields}
+        core = {key: math.radians(getattr(self, key))
+                for key in ("pitch", "roll", "yaw", "pitch_rate", "roll_rate", "yaw_rate")}
+        if self.quaternion is not None:
+            core["quaternion"] = list(self.quaternion)
+        if self.omega is not None:
+            core["omega"] = [math.radians(c) for c in self.omega]
+        return core
 
 
 # --------------------------------------------------------------------------
@@ -364,6 +394,87 @@ Inertia = Annotated[Union[list[Annotated[list[float], Field(min_length=3, max_le
                     BeforeValidator(_inertia_tensor), AfterValidator(_physical_inertia)]
 
 
+# --------------------------------------------------------------------------
+# Surfaces the environment acts on (issue 12)
+
+Coefficient = number_type(ge=0.0, le=1.0)
+#: How far from 1 absorbed + specular + diffuse may be.
+OPTICAL_SUM_TOLERANCE = 1e-9
+
+
+class Facet(Block):
+    """A flat, one-sided facet of a rigid body: it is lit (or meets the flow) on its normal's side."""
+
+    area: Positive = Field(description="m^2")
+    normal: Vector = Field(description="-, outward unit normal in the body frame")
+    position: Vector = Field(default_factory=zeros, description="m, the facet's centre in the body frame")
+
+    @model_validator(mode="after")
+    def _unit_normal(self):
+        norm = math.sqrt(sum(c * c for c in self.normal))
+        if abs(norm - 1.0) > 1e-6:
+            raise invalid(f"must be a unit vector (got {self.normal!r}, norm {norm:.9g})", "normal")
+        return self
+
+
+class Surface(Block):
+    """Optical and drag properties of a body's surface: a plate's two faces (area l w, normal its Z), a beam's
+    cylinder (``diameter``), a rigid body's ``facets``."""
+
+    absorbed: Coefficient = Field(1.0, description="-, absorbed fraction of the incident radiation")
+    specular: Coefficient = Field(0.0, description="-, specularly reflected fraction")
+    diffuse: Coefficient = Field(0.0, description="-, diffusely reflected fraction")
+    drag_coefficient: NonNegative = Field(2.2, description="-, C_D")
+    diameter: Optional[Positive] = Field(None, description="m, a beam's cylinder")
+    facets: Optional[list[Facet]] = Field(None, description="a rigid body's flat facets", min_length=1)
+
+    @model_validator(mode="after")
+    def _fractions(self):
+        total = self.absorbed + self.specular + self.diffuse
+        if abs(total - 1.0) > OPTICAL_SUM_TOLERANCE:
+            raise invalid(f"absorbed + specular + diffuse must be 1 (got {total:.12g})", "absorbed")
+        return self
+
+    def check_kind(self, kind):
+        """The geometry a body of ``kind`` needs: a beam its diameter, a rigid body its facets, a plate neither."""
+        needed = {"beam": "diameter", "rigid": "facets"}.get(kind)
+        for key in ("diameter", "facets"):
+            given = getattr(self, key) is not None
+            if key == needed and not given:
+                raise invalid(f"is required on a {kind} body's surface but missing", "surface", key)
+            if key != needed and given:
+                raise invalid(f"is not allowed on a {kind} body's surface (got {describe(getattr(self, key))})",
+                              "surface", key)
+
+    def to_core(self):
+        return {"absorbed": self.absorbed, "specular": self.specular, "diffuse": self.diffuse,
+                "drag_coefficient": self.drag_coefficient, "diameter": self.diameter,
+                "facets": None if self.facets is None else [facet.model_dump() for facet in self.facets]}
+
+
+def _surface_core(surface):
+    """The normalized ``surface`` key, present only when the body declares one (the thesis's configurations
+    normalize as before)."""
+    return {} if surface is None else {"surface": surface.to_core()}
+
+
+class Environment(Block):
+    """Loads beyond gravity gradient (issue 12), every part off by default."""
+
+    solar_pressure: Flag = Field(False, description="solar radiation pressure on the declared surfaces")
+    solar_pressure_1au: Positive = Field(4.56e-6, description="N/m^2, P at 1 AU")
+    shadow: Flag = Field(True, description="the Earth's cylindrical shadow switches the solar pressure off")
+    drag: Flag = Field(False, description="aerodynamic drag on the declared surfaces")
+    co_rotation: Flag = Field(False, description="the atmosphere turns with the Earth about the orbit normal "
+                                                 "(an equatorial, prograde orbit)")
+    density: Union[Literal["exponential"], Positive] = Field(
+        "exponential", description="kg/m^3 constant, or exponential: the exponential atmosphere of altitude")
+
+    def to_core(self):
+        return {**self.model_dump(exclude={"density"}), "density": None if self.density == "exponential"
+                else self.density}
+
+
 class Body(Block):
     """What every body has: a name, its parent in the tree, its mass and where it sits on the parent."""
 
@@ -404,10 +515,17 @@ class Rigid(Body):
     inertia: Inertia
     cm: Vector = Field(default_factory=zeros, description="m, centre of mass in the body's frame")
     slew: Optional[Slew] = None
+    surface: Optional[Surface] = None
+
+    @model_validator(mode="after")
+    def _surface_geometry(self):
+        if self.surface is not None:
+            self.surface.check_kind(self.kind)
+        return self
 
     def to_core(self):
         return {**super().to_core(), "inertia": self.inertia, "cm": self.cm,
-                "slew": None if self.slew is None else self.slew.to_core()}
+                "slew": None if self.slew is None else self.slew.to_core(), **_surface_core(self.surface)}
 
 
 class PointMass(Body):
@@ -433,6 +551,7 @@ class Flexible(Body):
                        BeforeValidator(_initial_coordinates)]
     slew: Optional[Slew] = None
     deploy: Optional[Deploy] = None
+    surface: Optional[Surface] = None
 
     @classmethod
     def _check_raw(cls, raw):
@@ -451,6 +570,8 @@ class Flexible(Body):
             self.thermal.reference(self.length, "thermal")
         if self.deploy is not None:
             self._check_deploy()
+        if self.surface is not None:
+            self.surface.check_kind(self.kind)
         return self
 
     def _check_deploy(self):
@@ -472,7 +593,7 @@ class Flexible(Body):
                 "initial": {key: float(self.initial[key]) for key in allowed if key in self.initial},
                 "thermal": None if self.thermal is None else {"reference_length": self.thermal.reference(self.length)},
                 "slew": None if self.slew is None else self.slew.to_core(),
-                "deploy": None if self.deploy is None else self.deploy.to_core()}
+                "deploy": None if self.deploy is None else self.deploy.to_core(), **_surface_core(self.surface)}
 
 
 def _beam_coordinates(count):
@@ -594,7 +715,12 @@ class Spacecraft(Block):
     name: Name = Field(description="the model's name, an identifier")
     description: Text = Field("", description="free text")
     orbit: Orbit = Field(description="the Keplerian orbit: at least orbit.period")
+    attitude: AttitudeCoordinates = Field(
+        "euler", description="the attitude's states: euler (pitch, roll, yaw and their rates, the thesis's) | "
+                             "quaternion (quaternion.w/x/y/z and omega.x/y/z; no singularity at roll = +-90 deg)")
     initial: Attitude = Field(default_factory=Attitude, description="initial attitude (deg) and rates (deg/s)")
+    environment: Environment = Field(default_factory=Environment,
+                                     description="solar radiation pressure and drag on the bodies' surfaces")
     thermal: Flag = Field(False, description="the thesis's thermal index: true includes the bodies' thermal shapes "
                                              "(§3.5)")
     thermal_strain: ThermalStrain = Field(
@@ -615,6 +741,16 @@ class Spacecraft(Block):
         self._check_central_body()
         names = self._check_names_and_parents()
         self._check_attachments()
+        if self.attitude == "euler":
+            for key in ("quaternion", "omega"):
+                if getattr(self.initial, key) is not None:
+                    raise invalid("needs attitude: quaternion (with attitude: euler give pitch, roll, yaw and their "
+                                  "rates)", "initial", key)
+        for part in ("solar_pressure", "drag"):
+            if getattr(self.environment, part) and all(body.kind == "point_mass" or body.surface is None
+                                                       for body in self.bodies):
+                raise invalid("is on but no body declares a surface for it to act on (bodies[i].surface)",
+                              "environment", part)
         if self.pointing is not None:
             self._check_pointing(names)
         return self
@@ -702,7 +838,9 @@ class Spacecraft(Block):
     def to_core(self):
         """The normalized configuration for the C++ core, in SI units (the module docstring lists it)."""
         return {"name": self.name, "description": self.description, "orbit": self.orbit.to_core(),
-                "initial": self.initial.to_core(), "thermal": self.thermal, "thermal_strain": self.thermal_strain,
+                **({"attitude": self.attitude} if self.attitude != "euler" else {}),
+                "initial": self.initial.to_core(),
+                **({"environment": self.environment.to_core()} if self.environment != Environment() else {}), "thermal": self.thermal, "thermal_strain": self.thermal_strain,
                 "pointing": None if self.pointing is None else self.pointing.to_core(),
                 "deployment_model": self.deployment_model, "bodies": [body.to_core() for body in self.bodies]}
 

@@ -291,8 +291,8 @@ def pd_controller(*, kp, kd, torque_max, desired=(0.0, 0.0, 0.0)):
     rates = ("angular_velocity.x", "angular_velocity.y", "angular_velocity.z")
 
     def controller(t, x, plant):
-        angle = np.array([x[plant.state_names.index(a)] for a in about])
-        torque = -kp * (angle - desired) - kd * plant.get(rates)
+        # states with attitude: euler, outputs with attitude: quaternion
+        torque = -kp * (plant.get(about) - desired) - kd * plant.get(rates)
         return dict(zip(("torque_x", "torque_y", "torque_z"), np.clip(torque, -torque_max, torque_max)))
 
     return controller

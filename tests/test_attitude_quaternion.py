@@ -1,0 +1,312 @@
+"""Large-angle attitude (issue 12): ``attitude: quaternion``, the quaternion of
+F_c relative to F_s with omega (F_c relative to F_s, in F_c) as the
+generalized speeds of the Kane assembly, q_dot = 1/2 q (x) omega.
+
+* the fast equations against the Euler twin's differentiated Lagrangian
+  through the kinematic map u = diag(E, 1) q_dot (tests/cpp/check_main.cpp);
+  the random quaternions there are not of unit norm, so the check also shows
+  that the equations do not see the norm;
+* directional derivatives, allocations;
+* trajectories: quaternion vs Euler away from the singularity; the FEL
+  through roll = +-90 deg; a circular-orbit tumble's Jacobi integral; a
+  torque-free axisymmetric body against the closed-form precession;
+* FMU state, linearization, the PD loop in quaternion mode, FLT refused;
+* bad input.
+"""
+from __future__ import annotations
+
+import ctypes
+import math
+
+import numpy as np
+import pytest
+import yaml
+from fmpy import simulate_fmu
+from scipy.spatial.transform import Rotation
+
+from orbiflex.config import load_config
+from orbiflex.control.closed_loop import simulate_closed_loop
+from orbiflex.control.designs import pd_controller
+from orbiflex.control.loop_blocks import ControllerFmu
+from orbiflex.config.model import Spacecraft
+from orbiflex.config.reading import parse_config_text
+from orbiflex.errors import BuildError, ConfigError
+from orbiflex.fmu import PlantFunction
+from orbiflex.fmu.controllers import build_controller_fmu
+from physics import CONFIGS, DATA, check_tool, fmu_for, libration_frequencies, linearize, normalized_json
+from test_fmu_interface import instantiate
+
+ANGLES = ("pitch", "roll", "yaw")
+QUATERNION = tuple(f"quaternion.{c}" for c in "wxyz")
+OMEGA = tuple(f"omega.{c}" for c in "xyz")
+TREES = [CONFIGS / "fel.yaml", CONFIGS / "pmc.yaml", CONFIGS / "sfu.yaml", DATA / "general_tree.yaml"]
+
+
+def variant(config, tmp_path, suffix, **changes):
+    """A copy of a configuration with top-level fields replaced (``orbit`` and ``initial`` merged)."""
+    data = parse_config_text(config.read_text(), str(config))
+    for key, value in changes.items():
+        if key in ("orbit", "initial") and isinstance(value, dict):
+            data[key] = {**data.get(key, {}), **value}
+        else:
+            data[key] = value
+    path = tmp_path / f"{config.stem}_{suffix}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def quaternion_variant(config, tmp_path, **changes):
+    return variant(config, tmp_path, "quaternion", attitude="quaternion", **changes)
+
+
+def attitude_from_quaternion(result):
+    """Attitude matrices F_c -> F_s of recorded quaternion states (w, x, y, z)."""
+    q = np.column_stack([result[name] for name in QUATERNION])
+    return Rotation.from_quat(q[:, [1, 2, 3, 0]]).as_matrix()
+
+
+# ---------------------------------------------------------------- the equations
+
+
+@pytest.mark.parametrize("config", TREES + [CONFIGS / "rigid_satellite.yaml", CONFIGS / "insat2_thermal.yaml"],
+                         ids=lambda p: p.stem)
+def test_quaternion_equations_match_the_lagrangian_through_the_kinematic_map(config, tmp_path):
+    rows = check_tool("lagrangian", str(normalized_json(quaternion_variant(config, tmp_path), tmp_path)), "3")
+    assert len(rows) == 3
+    for row in rows:
+        assert row["ok"]
+        assert row["mass_error"] < 1e-12, row
+        assert row["force_error"] < 1e-12, row
+        assert row["asymmetry"] < 1e-14, row
+        assert row["min_scaled_eigenvalue"] > 0, row
+
+
+@pytest.mark.parametrize("config", [DATA / "general_tree.yaml", CONFIGS / "insat2_thermal.yaml"], ids=lambda p: p.stem)
+def test_quaternion_directional_derivatives_match_differences_and_the_lagrangian(config, tmp_path):
+    rows = check_tool("jacobian", str(normalized_json(quaternion_variant(config, tmp_path), tmp_path)), "2")
+    for row in rows:
+        assert row["ok"]
+        assert row["max_error"] < 1e-6, row
+        assert row["input_error"] < 1e-9, row
+
+
+def test_quaternion_evaluation_allocates_nothing(tmp_path):
+    (row,) = check_tool("allocations", str(normalized_json(quaternion_variant(DATA / "general_tree.yaml", tmp_path),
+                                                            tmp_path)))
+    assert row["allocations_per_evaluation"] == 0
+
+
+def test_quaternion_states_start_from_the_initial_angles(tmp_path):
+    """Initial pitch, roll, yaw and their rates become the quaternion and omega = E (Eq. 2.2) rates."""
+    initial = {"pitch": 20.0, "roll": -35.0, "yaw": 50.0, "pitch_rate": 0.01, "roll_rate": -0.02, "yaw_rate": 0.03}
+    path = quaternion_variant(CONFIGS / "rigid_satellite.yaml", tmp_path, initial=initial)
+    with PlantFunction(fmu_for(path, tmp_path)) as plant:
+        assert plant.state_names[:7] == [*QUATERNION, *OMEGA]
+        plant.derivatives(plant.x0)
+        angles = plant.get(ANGLES)
+        omega = plant.x0[4:7]
+    assert np.degrees(angles) == pytest.approx([20.0, -35.0, 50.0], abs=1e-12)
+    pitch, roll, yaw = (math.radians(initial[a]) for a in ANGLES)
+    E = np.array([[math.cos(roll) * math.cos(yaw), -math.sin(yaw), 0],
+                  [-math.sin(roll), 0, 1],
+                  [math.cos(roll) * math.sin(yaw), math.cos(yaw), 0]])
+    rates = np.radians([initial[f"{a}_rate"] for a in ANGLES])
+    assert omega == pytest.approx(E @ rates, abs=1e-15)
+
+
+# ---------------------------------------------------------------- trajectories
+
+
+def simulate(fmu, stop_time, outputs, interval):
+    return simulate_fmu(str(fmu), stop_time=stop_time, relative_tolerance=1e-12, output_interval=interval,
+                        output=list(outputs))
+
+
+@pytest.mark.parametrize("config", TREES, ids=lambda p: p.stem)
+def test_quaternion_and_euler_agree_over_an_orbit(config, tmp_path):
+    """The same spacecraft and start in both modes: pitch, roll, yaw within 1e-8 rad over an orbit
+    (an orbit's first 40 % for the FEL, before its tumble takes roll near 90 deg)."""
+    period = float(load_config(config)["orbit"]["period"])
+    stop = 0.4 * period if config.stem == "fel" else period
+    euler_fmu = fmu_for(config, tmp_path)
+    quaternion_fmu = fmu_for(quaternion_variant(config, tmp_path), tmp_path)
+    interval = stop / 400
+    euler = simulate(euler_fmu, stop, ANGLES, interval)
+    quaternion = simulate(quaternion_fmu, stop, [*ANGLES, *QUATERNION], interval)
+    assert np.abs(euler["roll"]).max() < math.radians(80)  # away from the singularity
+    for name in ANGLES:
+        difference = np.angle(np.exp(1j * (quaternion[name] - euler[name])))
+        assert np.abs(difference).max() < 1e-8, name
+    norm = np.sqrt(sum(quaternion[name] ** 2 for name in QUATERNION))
+    assert np.abs(norm - 1).max() < 1e-9
+
+
+def test_fel_tumbles_through_roll_90_for_five_orbits(tmp_path):
+    """The FEL's default start: the Euler model stops at roll = +-90 deg; the quaternion one flies on
+    for five orbits through several passes, with its quaternion's norm kept (drift reported)."""
+    config = CONFIGS / "fel.yaml"
+    period = float(load_config(config)["orbit"]["period"])
+    with pytest.raises(Exception):
+        simulate(fmu_for(config, tmp_path), 5 * period, ANGLES, period / 1000)
+    fmu = fmu_for(quaternion_variant(config, tmp_path), tmp_path)
+    result = simulate(fmu, 5 * period, [*ANGLES, *QUATERNION, "energy.jacobi", "orbit_count"], period / 2000)
+    assert result["orbit_count"][-1] == pytest.approx(5.0, abs=1e-9)
+    # |roll| near 90 deg: count the separate passes
+    near = np.abs(result["roll"]) > math.radians(85)
+    passes = int(np.count_nonzero(near[1:] & ~near[:-1]))
+    assert passes >= 3, passes
+    norm = np.sqrt(sum(result[name] ** 2 for name in QUATERNION))
+    drift = np.abs(norm - 1).max()
+    print(f"fel 5 orbits: {passes} passes of |roll| > 85 deg, max | |q| - 1 | = {drift:.3e}")
+    assert drift < 1e-9
+    # circular orbit, no damping among the FEL's bodies? The Jacobi integral still holds to the integration.
+    jacobi = result["energy.jacobi"]
+    assert np.abs(jacobi - jacobi[0]).max() < 1e-6 * np.abs(jacobi).max()
+
+
+def test_jacobi_integral_of_a_circular_orbit_tumble_is_conserved(tmp_path):
+    """A rigid satellite spun up to several orbital rates about every axis tumbles through roll = +-90
+    deg; T2 - T0 + U stays within 1e-8 of the energy scale (the largest of |T2|, |T0|, |U|)."""
+    config = quaternion_variant(CONFIGS / "rigid_satellite.yaml", tmp_path, orbit={"eccentricity": 0.0},
+                                initial={"omega": [0.3, -0.4, 0.5]})
+    period = float(load_config(config)["orbit"]["period"])
+    fmu = fmu_for(config, tmp_path)
+    result = simulate(fmu, period, ["roll", "energy.jacobi", "energy.kinetic", "energy.potential"], period / 2000)
+    assert np.abs(result["roll"]).max() > math.radians(85)  # a real tumble
+    scale = max(np.abs(result["energy.kinetic"]).max(), np.abs(result["energy.potential"]).max())
+    jacobi = result["energy.jacobi"]
+    error = np.abs(jacobi - jacobi[0]).max() / scale
+    print(f"tumble Jacobi error {error:.3e} of {scale:.6e} J")
+    assert error < 1e-8
+
+
+def test_torque_free_axisymmetric_body_precesses_as_the_closed_form(tmp_path):
+    """Orbit frozen (F_s inertial) and gravity negligible (period 1e12 s: n^2 ~ 4e-23 s^-2 against
+    omega^2 ~ 1e-2): body-frame omega_perp turns at lambda = (I_a - I_t) / I_t omega_z and the symmetry
+    axis precesses about the fixed angular momentum H at |H| / I_t (Goldstein §5.6)."""
+    it, ia = 300.0, 500.0
+    w0 = np.array([0.05, 0.0, 0.1])
+    data = {"name": "spinner", "attitude": "quaternion",
+            "orbit": {"period": 1e12, "frozen": True},
+            "initial": {"quaternion": [1.0, 0.0, 0.0, 0.0], "omega": list(np.degrees(w0))},
+            "bodies": [{"name": "hub", "kind": "rigid", "mass": 100.0,
+                        "inertia": [[it, 0, 0], [0, it, 0], [0, 0, ia]]}]}
+    path = tmp_path / "spinner.yaml"
+    path.write_text(yaml.safe_dump(data))
+    fmu = fmu_for(path, tmp_path)
+    stop = 200.0
+    result = simulate(fmu, stop, [*QUATERNION, *OMEGA], 0.5)
+    t = result["time"]
+    lam = (ia - it) / it * w0[2]
+    assert result["omega.x"] == pytest.approx(w0[0] * np.cos(lam * t), abs=1e-10)
+    assert result["omega.y"] == pytest.approx(w0[0] * np.sin(lam * t), abs=1e-10)
+    assert result["omega.z"] == pytest.approx(w0[2], abs=1e-12)
+    C = attitude_from_quaternion(result)  # F_c -> F_s, F_s inertial
+    H = C[0] @ (np.diag([it, it, ia]) @ w0)
+    h = H / np.linalg.norm(H)
+    axis = C[:, :, 2]  # the symmetry axis in F_s
+    assert axis @ h == pytest.approx(np.full(len(t), ia * w0[2] / np.linalg.norm(H)), abs=1e-10)
+    e1 = axis[0] - (axis[0] @ h) * h
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(h, e1)
+    azimuth = np.unwrap(np.arctan2(axis @ e2, axis @ e1))
+    assert azimuth == pytest.approx(np.linalg.norm(H) / it * t, abs=1e-9)
+    assert azimuth[-1] > 2 * np.pi  # more than one precession cycle
+
+
+# ---------------------------------------------------------------- FMU state, linearization, control
+
+
+def test_fmu_state_round_trip_in_quaternion_mode(tmp_path):
+    """Serialized, changed, restored: the same derivatives, bit for bit."""
+    fmu_path = fmu_for(quaternion_variant(DATA / "general_tree.yaml", tmp_path), tmp_path)
+    md, fmu = instantiate(fmu_path, tmp_path)
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    fmu.enterContinuousTimeMode()
+    nx = md.numberOfContinuousStates
+    x, dx = (ctypes.c_double * nx)(), (ctypes.c_double * nx)()
+    fmu.getContinuousStates(x, nx)
+    fmu.setTime(123.0)
+    fmu.getDerivatives(dx, nx)
+    before = np.array(dx[:])
+    blob = fmu.serializeFMUstate(fmu.getFMUstate())
+    x[1] += 0.3
+    fmu.setContinuousStates(x, nx)
+    fmu.getDerivatives(dx, nx)
+    assert not np.allclose(np.array(dx[:]), before)
+    fmu.setFMUstate(fmu.deSerializeFMUstate(blob))
+    fmu.getDerivatives(dx, nx)
+    assert np.array(dx[:]) == pytest.approx(before, rel=0, abs=0)
+    fmu.terminate()
+    fmu.freeInstance()
+
+
+def test_linearization_in_quaternion_mode_has_the_euler_frequencies(tmp_path):
+    """At the equilibrium of a rigid satellite the libration frequencies of both modes agree (the
+    quaternion's extra direction, its norm, is a zero eigenvalue)."""
+    config = CONFIGS / "rigid_satellite.yaml"
+    with PlantFunction(fmu_for(config, tmp_path)) as plant:
+        euler = libration_frequencies(linearize(plant, plant.x0))
+    with PlantFunction(fmu_for(quaternion_variant(config, tmp_path), tmp_path)) as plant:
+        quaternion = libration_frequencies(linearize(plant, plant.x0))
+    euler, quaternion = euler[euler > 1e-9], quaternion[quaternion > 1e-9]
+    assert quaternion == pytest.approx(euler, rel=1e-6)
+
+
+def angles_of(matrices):
+    """Pitch, roll, yaw of attitude matrices C = Rx(pitch) Rz(roll) Ry(yaw)."""
+    return np.column_stack([np.arctan2(matrices[:, 2, 1], matrices[:, 1, 1]), np.arcsin(-matrices[:, 0, 1]),
+                            np.arctan2(matrices[:, 0, 2], matrices[:, 0, 0])])
+
+
+def test_pd_control_works_in_both_modes(tmp_path):
+    """The PD FMU and the Python PD on the quaternion INSAT II: the same response as on the Euler
+    plant (pitch, roll, yaw within 1e-9 rad), read from the plant's pitch, roll, yaw outputs."""
+    config = CONFIGS / "insat2.yaml"
+    period = float(load_config(config)["orbit"]["period"])
+    gains = dict(kp=(0.5, 0.8, 0.8), kd=(40.0, 60.0, 60.0), torque_max=0.004)
+    t_end = 0.02 * period
+    euler = simulate_closed_loop(fmu_for(config, tmp_path), pd_controller(**gains), t_end=t_end, rtol=1e-11)
+    path = quaternion_variant(config, tmp_path)
+    plant = fmu_for(path, tmp_path)
+    python = simulate_closed_loop(plant, pd_controller(**gains), t_end=t_end, rtol=1e-11)
+    pd = build_controller_fmu(path, "pd", tmp_path / "q_pd.fmu")
+    parameters = {f"kp.{a}": k for a, k in zip("xyz", gains["kp"])} | \
+                 {f"kd.{a}": k for a, k in zip("xyz", gains["kd"])} | {"torque_max": gains["torque_max"]}
+    fmu = simulate_closed_loop(plant, ControllerFmu(pd, parameters=parameters), t_end=t_end, rtol=1e-11)
+    for run in (python, fmu):
+        angles = angles_of(attitude_from_quaternion(run["states"]))
+        for j, name in enumerate(ANGLES):
+            reference = np.interp(run["time"], euler["time"], euler["states"][name])
+            assert np.abs(angles[:, j] - reference).max() < 1e-9, name
+    assert abs(euler["states"]["roll"][-1]) < abs(euler["states"]["roll"][0])  # it controls
+
+
+def test_flt_refuses_a_quaternion_plant(tmp_path):
+    path = quaternion_variant(CONFIGS / "insat2.yaml", tmp_path)
+    for kind in ("flt", "qclc", "qolc"):
+        with pytest.raises(BuildError, match="attitude: quaternion"):
+            build_controller_fmu(path, kind, tmp_path / f"q_{kind}.fmu")
+
+
+# ---------------------------------------------------------------- bad input
+
+
+def test_bad_quaternion_input_is_refused_naming_the_field(tmp_path):
+    base = parse_config_text((CONFIGS / "rigid_satellite.yaml").read_text(), "rigid")
+    cases = [
+        ({"attitude": "quaternion", "initial": {"quaternion": [1.0, 0.1, 0.0, 0.0]}}, r"initial\.quaternion.*unit"),
+        ({"attitude": "quaternion", "initial": {"quaternion": [1.0, 0.0, 0.0]}}, r"initial\.quaternion"),
+        ({"attitude": "quaternion", "initial": {"quaternion": [1.0, 0, 0, 0], "roll": 3.0}},
+         r"initial\.quaternion replaces roll"),
+        ({"attitude": "quaternion", "initial": {"omega": [1.0, 0, 0], "yaw_rate": 3.0}}, r"initial\.omega replaces"),
+        ({"initial": {"quaternion": [1.0, 0, 0, 0]}}, r"initial\.quaternion needs attitude: quaternion"),
+        ({"attitude": "quaternions"}, r"attitude"),
+    ]
+    for change, message in cases:
+        data = {**base, **change}
+        with pytest.raises(ConfigError, match=message):
+            Spacecraft.from_data(data)
