@@ -27,6 +27,7 @@ from scipy.spatial.transform import Rotation
 from orbiflex.config import load_config
 from orbiflex.control.closed_loop import simulate_closed_loop
 from orbiflex.control.designs import pd_controller
+from orbiflex.control.linearization import linearize as orbiflex_linearize
 from orbiflex.control.loop_blocks import ControllerFmu
 from orbiflex.config.model import Spacecraft
 from orbiflex.config.reading import parse_config_text
@@ -118,7 +119,8 @@ def test_quaternion_states_start_from_the_initial_angles(tmp_path):
 
 
 def simulate(fmu, stop_time, outputs, interval):
-    return simulate_fmu(str(fmu), stop_time=stop_time, relative_tolerance=1e-12, output_interval=interval,
+    return simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=stop_time, relative_tolerance=1e-12,
+                        output_interval=interval,
                         output=list(outputs))
 
 
@@ -165,10 +167,9 @@ def test_fel_tumbles_through_roll_90_for_five_orbits(tmp_path):
 
 
 def test_jacobi_integral_of_a_circular_orbit_tumble_is_conserved(tmp_path):
-    """A rigid satellite spun up to several orbital rates about every axis tumbles through roll = +-90
-    deg; T2 - T0 + U stays within 1e-8 of the energy scale (the largest of |T2|, |T0|, |U|)."""
-    config = quaternion_variant(CONFIGS / "rigid_satellite.yaml", tmp_path, orbit={"eccentricity": 0.0},
-                                initial={"omega": [0.3, -0.4, 0.5]})
+    """A rigid satellite (circular orbit) spun up to several orbital rates about every axis tumbles through
+    roll = +-90 deg; T2 - T0 + U stays within 1e-8 of the energy scale (the largest of |T2|, |T0|, |U|)."""
+    config = quaternion_variant(DATA / "rigid_diagonal.yaml", tmp_path, initial={"omega": [0.1, -0.2, 1.0]})
     period = float(load_config(config)["orbit"]["period"])
     fmu = fmu_for(config, tmp_path)
     result = simulate(fmu, period, ["roll", "energy.jacobi", "energy.kinetic", "energy.potential"], period / 2000)
@@ -188,7 +189,7 @@ def test_torque_free_axisymmetric_body_precesses_as_the_closed_form(tmp_path):
     w0 = np.array([0.05, 0.0, 0.1])
     data = {"name": "spinner", "attitude": "quaternion",
             "orbit": {"period": 1e12, "frozen": True},
-            "initial": {"quaternion": [1.0, 0.0, 0.0, 0.0], "omega": list(np.degrees(w0))},
+            "initial": {"quaternion": [1.0, 0.0, 0.0, 0.0], "omega": [float(w) for w in np.degrees(w0)]},
             "bodies": [{"name": "hub", "kind": "rigid", "mass": 100.0,
                         "inertia": [[it, 0, 0], [0, it, 0], [0, 0, ia]]}]}
     path = tmp_path / "spinner.yaml"
@@ -245,15 +246,22 @@ def test_fmu_state_round_trip_in_quaternion_mode(tmp_path):
 
 
 def test_linearization_in_quaternion_mode_has_the_euler_frequencies(tmp_path):
-    """At the equilibrium of a rigid satellite the libration frequencies of both modes agree (the
-    quaternion's extra direction, its norm, is a zero eigenvalue)."""
-    config = CONFIGS / "rigid_satellite.yaml"
+    """At the equilibrium of a rigid satellite (circular orbit, principal axes along F_s) the libration
+    frequencies of both modes agree (the quaternion's extra direction, its norm, is a zero eigenvalue)."""
+    config = variant(DATA / "rigid_diagonal.yaml", tmp_path, "at_rest", initial={}, orbit={"eccentricity": 0.0})
     with PlantFunction(fmu_for(config, tmp_path)) as plant:
+        assert np.abs(plant.derivatives(plant.x0)).max() < 1e-18  # principal axes along F_s: an equilibrium
         euler = libration_frequencies(linearize(plant, plant.x0))
-    with PlantFunction(fmu_for(quaternion_variant(config, tmp_path), tmp_path)) as plant:
-        quaternion = libration_frequencies(linearize(plant, plant.x0))
-    euler, quaternion = euler[euler > 1e-9], quaternion[quaternion > 1e-9]
-    assert quaternion == pytest.approx(euler, rel=1e-6)
+    quaternion_fmu = fmu_for(quaternion_variant(config, tmp_path), tmp_path)
+    with PlantFunction(quaternion_fmu) as plant:
+        differences = libration_frequencies(linearize(plant, plant.x0))
+    torques = ("torque_x", "torque_y", "torque_z")
+    exact = orbiflex_linearize(quaternion_fmu, inputs=torques)  # from the FMU's directional derivatives
+    assert exact.A.shape == (7, 7) and exact.B.shape == (7, 3)
+    exact = libration_frequencies(np.asarray(exact.A))
+    euler = euler[euler > 1e-9]
+    for quaternion in (differences, exact):
+        assert quaternion[quaternion > 1e-9] == pytest.approx(euler, rel=1e-6)
 
 
 def angles_of(matrices):

@@ -9,8 +9,9 @@
 * the microseconds per evaluation of the C++ core alone (``orbiflex-check bench``);
 * the chan_mss 4-mode / 1-mode cost ratio (the thesis's Table 3-5 comparison);
 * the exponent p of cost ~ N^p over a generated hub-and-beams family;
-* the wall seconds of one pmc orbit with fmpy's Model Exchange and CVode at
-  rtol 1e-8, with its count of right-hand sides.
+* one pmc orbit at rtol 1e-8 as Co-Simulation (10-s communication steps, the
+  FMU's own CVODE) and through fmpy's Model Exchange + CVode, with the
+  internal steps, right-hand sides and Jacobians of each.
 
 Timings on a shared machine vary: each figure is the median of ``--repeats``
 rounds, and the ratios are taken within each round before the median.
@@ -129,28 +130,55 @@ def growth_exponent(points):
     return float(np.polyfit(n, us, 1)[0])
 
 
-def pmc_orbit(fmu_path, *, rtol=1e-8):
-    """Wall seconds of one pmc orbit with fmpy's ME + CVode, and the right-hand sides it took."""
+def cosimulation_against_model_exchange(fmu_path, *, rtol=1e-8, communication_step=10.0):
+    """One orbit as CS (the FMU's CVODE, ``communication_step``) and as ME (fmpy's CVode, the
+    default output interval), in this process one after the other.
+
+    Returns ``{"cs": {...}, "me": {...}}``, each with ``wall`` [s], ``steps``, ``rhs`` and
+    ``jacobians`` (ME: CVode's own counts, its difference-quotient right-hand sides included in
+    ``rhs``), and the largest difference of the final pitch, roll and yaw [rad].
+    """
+    from fmpy.sundials import CVodeSolver
+    from fmpy.sundials.libraries import sundials_cvode
+
+    messages = []
+
+    def logger(component, instance, status, category, message):
+        messages.append(message.decode())
+
     start = time.perf_counter()
-    simulate_fmu(str(fmu_path), relative_tolerance=rtol, output=["pitch"])
-    seconds = time.perf_counter() - start
-    unzipped = extract(str(fmu_path))
+    cs = simulate_fmu(str(fmu_path), fmi_type="CoSimulation", relative_tolerance=rtol,
+                      output_interval=communication_step, output=["pitch", "roll", "yaw"], debug_logging=True,
+                      logger=logger)
+    cs_wall = time.perf_counter() - start
+    counters = next(m for m in messages if m.startswith("Co-Simulation counters"))
+    cs_steps, cs_rhs, cs_jacobians = (int(w) for w in counters.replace(",", " ").split() if w.isdigit())
+
+    solvers, original_step = [], CVodeSolver.step
+
+    def step(self, t, t_next):  # remember fmpy's CVode instance to read its counters
+        if not solvers or solvers[-1] is not self:
+            solvers.append(self)
+        return original_step(self, t, t_next)
+
+    CVodeSolver.step = step
     try:
-        md = read_model_description(unzipped)
-        instance = instantiate_fmu(unzipped, md, fmi_type="ModelExchange")
-        calls = [0]
-        get_derivatives = instance.getDerivatives
-
-        def counted(*args):
-            calls[0] += 1
-            return get_derivatives(*args)
-
-        instance.getDerivatives = counted  # the solver's right-hand side (a second, counted run)
-        simulate_fmu(unzipped, relative_tolerance=rtol, output=["pitch"], fmu_instance=instance)
-        instance.freeInstance()
+        start = time.perf_counter()
+        me = simulate_fmu(str(fmu_path), fmi_type="ModelExchange", relative_tolerance=rtol, output=["pitch", "roll", "yaw"])
+        me_wall = time.perf_counter() - start
     finally:
-        shutil.rmtree(unzipped, ignore_errors=True)
-    return seconds, calls[0]
+        CVodeSolver.step = original_step
+    counts = {}
+    for name in ("CVodeGetNumSteps", "CVodeGetNumRhsEvals", "CVodeGetNumJacEvals", "CVodeGetNumLinRhsEvals"):
+        value = ctypes.c_long()
+        getattr(sundials_cvode, name)(ctypes.c_void_p(solvers[-1].cvode_mem), ctypes.byref(value))
+        counts[name] = value.value
+    difference = max(abs(float(cs[a][-1]) - float(me[a][-1])) for a in ("pitch", "roll", "yaw"))
+    return {"cs": {"wall": cs_wall, "steps": cs_steps, "rhs": cs_rhs, "jacobians": cs_jacobians},
+            "me": {"wall": me_wall, "steps": counts["CVodeGetNumSteps"],
+                   "rhs": counts["CVodeGetNumRhsEvals"] + counts["CVodeGetNumLinRhsEvals"],
+                   "jacobians": counts["CVodeGetNumJacEvals"]},
+            "final_attitude_difference": difference}
 
 
 def main(argv=None):
@@ -203,8 +231,11 @@ def main(argv=None):
 
         pmc = REPO / "configs" / "pmc.yaml"
         if pmc.exists() and not args.no_orbit:
-            seconds, rhs = pmc_orbit(build_fmu(pmc, tmp / "pmc_orbit.fmu"))
-            print(f"pmc orbit, fmpy ME + CVode rtol 1e-8: {seconds:.2f} s wall, {rhs} right-hand sides")
+            runs = cosimulation_against_model_exchange(build_fmu(pmc, tmp / "pmc_orbit.fmu"))
+            for label, run in (("CS, 10-s steps, the FMU's CVODE", runs["cs"]), ("ME, fmpy's CVode", runs["me"])):
+                print(f"pmc orbit at rtol 1e-8, {label:<33}: {run['wall']:6.2f} s wall, {run['steps']} steps, "
+                      f"{run['rhs']} right-hand sides, {run['jacobians']} Jacobians")
+            print(f"pmc: final attitude CS - ME: {runs['final_attitude_difference']:.2e} rad")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return 0

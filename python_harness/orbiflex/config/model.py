@@ -432,7 +432,7 @@ class Surface(Block):
     def _fractions(self):
         total = self.absorbed + self.specular + self.diffuse
         if abs(total - 1.0) > OPTICAL_SUM_TOLERANCE:
-            raise invalid(f"absorbed + specular + diffuse must be 1 (got {total:.12g})", "absorbed")
+            raise invalid(f"+ specular + diffuse must be 1 (got {total:.12g})", "absorbed")
         return self
 
     def check_kind(self, kind):

@@ -35,6 +35,9 @@ def find_equilibrium(fmu_path, *, parameters=None, guess=None, tolerance=1e-12):
     """
     params = {"orbit.eccentricity": 0.0, **(parameters or {})}
     with PlantFunction(fmu_path, parameters=params) as plant:
+        if "quaternion.w" in plant.state_names:
+            raise SimulationError(f"{fmu_path}: the equilibrium search solves for pitch, roll, yaw; build the "
+                                  "spacecraft with attitude: euler")
         n = plant.nx // 2
         period = plant.get(["orbit.period"])[0]
         rate = 2 * np.pi / period
