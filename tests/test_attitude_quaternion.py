@@ -10,18 +10,17 @@ generalized speeds of the Kane assembly, q_dot = 1/2 q (x) omega.
 * trajectories: quaternion vs Euler away from the singularity; the FEL
   through roll = +-90 deg; a circular-orbit tumble's Jacobi integral; a
   torque-free axisymmetric body against the closed-form precession;
-* FMU state, linearization, the PD loop in quaternion mode, FLT refused;
+* linearization, the PD loop in quaternion mode, FLT refused (FMU state: test_fmu_interface.py);
 * bad input.
 """
 from __future__ import annotations
 
-import ctypes
 import math
 
 import numpy as np
 import pytest
 import yaml
-from fmpy import simulate_fmu
+from fmpy import read_model_description, simulate_fmu
 from scipy.spatial.transform import Rotation
 
 from orbiflex.config import load_config
@@ -35,7 +34,6 @@ from orbiflex.errors import BuildError, ConfigError
 from orbiflex.fmu import PlantFunction
 from orbiflex.fmu.controllers import build_controller_fmu
 from physics import CONFIGS, DATA, check_tool, fmu_for, libration_frequencies, linearize, normalized_json
-from test_fmu_interface import instantiate
 
 ANGLES = ("pitch", "roll", "yaw")
 QUATERNION = tuple(f"quaternion.{c}" for c in "wxyz")
@@ -119,9 +117,10 @@ def test_quaternion_states_start_from_the_initial_angles(tmp_path):
 
 
 def simulate(fmu, stop_time, outputs, interval):
+    """fmpy's CVode at rtol 1e-12, outputs at most every half of the FMU's step (its fastest mode's period)."""
+    step = float(read_model_description(str(fmu)).defaultExperiment.stepSize)
     return simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=stop_time, relative_tolerance=1e-12,
-                        output_interval=interval,
-                        output=list(outputs))
+                        output_interval=min(interval, step / 2), output=list(outputs))
 
 
 @pytest.mark.parametrize("config", TREES, ids=lambda p: p.stem)
@@ -216,33 +215,6 @@ def test_torque_free_axisymmetric_body_precesses_as_the_closed_form(tmp_path):
 
 
 # ---------------------------------------------------------------- FMU state, linearization, control
-
-
-def test_fmu_state_round_trip_in_quaternion_mode(tmp_path):
-    """Serialized, changed, restored: the same derivatives, bit for bit."""
-    fmu_path = fmu_for(quaternion_variant(DATA / "general_tree.yaml", tmp_path), tmp_path)
-    md, fmu = instantiate(fmu_path, tmp_path)
-    fmu.instantiate()
-    fmu.setupExperiment(startTime=0.0)
-    fmu.enterInitializationMode()
-    fmu.exitInitializationMode()
-    fmu.enterContinuousTimeMode()
-    nx = md.numberOfContinuousStates
-    x, dx = (ctypes.c_double * nx)(), (ctypes.c_double * nx)()
-    fmu.getContinuousStates(x, nx)
-    fmu.setTime(123.0)
-    fmu.getDerivatives(dx, nx)
-    before = np.array(dx[:])
-    blob = fmu.serializeFMUstate(fmu.getFMUstate())
-    x[1] += 0.3
-    fmu.setContinuousStates(x, nx)
-    fmu.getDerivatives(dx, nx)
-    assert not np.allclose(np.array(dx[:]), before)
-    fmu.setFMUstate(fmu.deSerializeFMUstate(blob))
-    fmu.getDerivatives(dx, nx)
-    assert np.array(dx[:]) == pytest.approx(before, rel=0, abs=0)
-    fmu.terminate()
-    fmu.freeInstance()
 
 
 def test_linearization_in_quaternion_mode_has_the_euler_frequencies(tmp_path):

@@ -10,6 +10,7 @@ import zipfile
 
 import numpy as np
 import pytest
+import yaml
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Model
 from fmpy.validation import validate_fmu
@@ -46,7 +47,12 @@ def test_a_parameter_set_before_initialization_takes_effect():
     assert np.min(np.abs(stiff / (2 * omega) - 1)) < 1e-3  # bending along Y uses EI_z
 
 
-def test_fmu_state_round_trip_and_serialization(tree_fmu, tmp_path):
+@pytest.mark.parametrize("attitude", ["euler", "quaternion"])
+def test_fmu_state_round_trip_and_serialization(tree_fmu, attitude, tmp_path):
+    if attitude == "quaternion":  # the same tree, states quaternion.w/x/y/z and omega.x/y/z
+        config = yaml.safe_load((DATA / "general_tree.yaml").read_text())
+        (tmp_path / "tree_quaternion.yaml").write_text(yaml.safe_dump({**config, "attitude": "quaternion"}))
+        tree_fmu = fmu_for(tmp_path / "tree_quaternion.yaml", tmp_path)
     md, fmu = instantiate(tree_fmu, tmp_path)
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
