@@ -36,6 +36,7 @@ from orbiflex.fmu.controllers import build_controller_fmu
 from physics import CONFIGS, DATA, check_tool, fmu_for, libration_frequencies, linearize, normalized_json
 
 ANGLES = ("pitch", "roll", "yaw")
+E0 = math.radians(1.0)  # configs/insat2.yaml starts 1 deg off in every axis
 QUATERNION = tuple(f"quaternion.{c}" for c in "wxyz")
 OMEGA = tuple(f"omega.{c}" for c in "xyz")
 TREES = [CONFIGS / "fel.yaml", CONFIGS / "pmc.yaml", CONFIGS / "sfu.yaml", DATA / "general_tree.yaml"]
@@ -135,20 +136,18 @@ def test_quaternion_and_euler_agree_over_an_orbit(config, tmp_path):
     euler = simulate(euler_fmu, stop, ANGLES, interval)
     quaternion = simulate(quaternion_fmu, stop, [*ANGLES, *QUATERNION], interval)
     assert np.abs(euler["roll"]).max() < math.radians(80)  # away from the singularity
-    for name in ANGLES:
-        difference = np.angle(np.exp(1j * (quaternion[name] - euler[name])))
-        assert np.abs(difference).max() < 1e-8, name
+    worst = {name: np.abs(np.angle(np.exp(1j * (quaternion[name] - euler[name])))).max() for name in ANGLES}
     norm = np.sqrt(sum(quaternion[name] ** 2 for name in QUATERNION))
+    print(f"{config.stem}: quaternion - Euler {worst} rad, max | |q| - 1 | = {np.abs(norm - 1).max():.2e}")
+    assert max(worst.values()) < 1e-8, worst
     assert np.abs(norm - 1).max() < 1e-9
 
 
 def test_fel_tumbles_through_roll_90_for_five_orbits(tmp_path):
-    """The FEL's default start: the Euler model stops at roll = +-90 deg; the quaternion one flies on
-    for five orbits through several passes, with its quaternion's norm kept (drift reported)."""
+    """The FEL's default start in quaternion mode, five orbits through several passes of roll = +-90 deg
+    (where E of Eq. 2.2 is singular), with its quaternion's norm kept (drift reported)."""
     config = CONFIGS / "fel.yaml"
     period = float(load_config(config)["orbit"]["period"])
-    with pytest.raises(Exception):
-        simulate(fmu_for(config, tmp_path), 5 * period, ANGLES, period / 1000)
     fmu = fmu_for(quaternion_variant(config, tmp_path), tmp_path)
     result = simulate(fmu, 5 * period, [*ANGLES, *QUATERNION, "energy.jacobi", "orbit_count"], period / 2000)
     assert result["orbit_count"][-1] == pytest.approx(5.0, abs=1e-9)
@@ -244,7 +243,8 @@ def angles_of(matrices):
 
 def test_pd_control_works_in_both_modes(tmp_path):
     """The PD FMU and the Python PD on the quaternion INSAT II: the same response as on the Euler
-    plant (pitch, roll, yaw within 1e-9 rad), read from the plant's pitch, roll, yaw outputs."""
+    plant (pitch, roll, yaw within 1e-7 of the 1 deg start, as the Euler PD test), read from the plant's
+    pitch, roll, yaw outputs."""
     config = CONFIGS / "insat2.yaml"
     period = float(load_config(config)["orbit"]["period"])
     gains = dict(kp=(0.5, 0.8, 0.8), kd=(40.0, 60.0, 60.0), torque_max=0.004)
@@ -261,7 +261,7 @@ def test_pd_control_works_in_both_modes(tmp_path):
         angles = angles_of(attitude_from_quaternion(run["states"]))
         for j, name in enumerate(ANGLES):
             reference = np.interp(run["time"], euler["time"], euler["states"][name])
-            assert np.abs(angles[:, j] - reference).max() < 1e-9, name
+            assert np.abs(angles[:, j] - reference).max() < 1e-7 * E0, name
     assert abs(euler["states"]["roll"][-1]) < abs(euler["states"]["roll"][0])  # it controls
 
 

@@ -106,7 +106,7 @@ def controller_resources(config_path, kind, *, parameters=None, inertia=None, ba
     if kind not in CONTROLLER_KINDS:
         raise BuildError(f"controller kind must be one of {', '.join(CONTROLLER_KINDS)} (got {kind!r})")
     cfg = load_config(config_path)
-    if CONTROLLER_KINDS[kind] != "pd" and cfg["attitude"] == "quaternion":
+    if CONTROLLER_KINDS[kind] != "pd" and cfg.get("attitude") == "quaternion":
         raise BuildError(f"{kind} control feeds back pitch, roll, yaw and their rates (Eqs. 5.2, 5.8), the states of "
                          f"attitude: euler; {Path(config_path).name} has attitude: quaternion (use pd, or attitude: "
                          f"euler)")
