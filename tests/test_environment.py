@@ -202,3 +202,29 @@ def test_bad_environment_input_is_refused_naming_the_field():
     for edit, message in cases:
         with pytest.raises(ConfigError, match=message):
             Spacecraft.from_data(changed(edit))
+
+
+def test_the_core_refuses_bad_surfaces_and_quaternions_naming_the_field(tmp_path):
+    """The normalized JSON is checked again where the FMU reads it (resources/spacecraft.json)."""
+    import json
+    import subprocess
+
+    from orbiflex.fmu import build
+
+    base = json.loads(normalized_json(TREE, tmp_path).read_text())
+    cases = [
+        (lambda d: d["bodies"][0]["surface"]["facets"][0].update(area=-1.0), "hub.surface.facets[0].area must be > 0"),
+        (lambda d: d["bodies"][2]["surface"].update(specular=1.5), "panel.surface.specular must be in [0, 1]"),
+        (lambda d: d["bodies"][3].update(surface={"absorbed": 1.0}), "tipmass.surface: a point mass has no surface"),
+        (lambda d: [b.pop("surface", None) for b in d["bodies"]], "environment.solar_pressure is on but no body"),
+        (lambda d: d.update(attitude="quaternion", initial={"quaternion": [1.0, 1.0, 0.0, 0.0]}),
+         "initial.quaternion's norm must be 1"),
+    ]
+    for edit, message in cases:
+        data = json.loads(json.dumps(base))
+        edit(data)
+        path = tmp_path / "bad.json"
+        path.write_text(json.dumps(data))
+        proc = subprocess.run([str(build.core_binary("orbiflex-check")), "allocations", str(path)],
+                              capture_output=True, text=True)
+        assert proc.returncode == 1 and message in proc.stderr, (message, proc.stderr)
