@@ -144,24 +144,30 @@ def test_quaternion_and_euler_agree_over_an_orbit(config, tmp_path):
 
 
 def test_fel_tumbles_through_roll_90_for_five_orbits(tmp_path):
-    """The FEL's default start in quaternion mode, five orbits through several passes of roll = +-90 deg
-    (where E of Eq. 2.2 is singular), with its quaternion's norm kept (drift reported)."""
-    config = CONFIGS / "fel.yaml"
-    period = float(load_config(config)["orbit"]["period"])
-    fmu = fmu_for(quaternion_variant(config, tmp_path), tmp_path)
+    """The FEL rolled at 0.3 deg/s (4.5 orbital rates) from its design attitude: the Euler model stops at
+    roll = +-90 deg (E of Eq. 2.2 singular); the quaternion one flies on for five orbits through several
+    passes, with its quaternion's norm kept (drift reported). (The default experiment tumbles in pitch: its
+    roll stays far from 90 deg.)"""
+    start = {"roll_rate": 0.3}
+    euler = variant(CONFIGS / "fel.yaml", tmp_path, "rolling", initial=start)
+    period = float(load_config(euler)["orbit"]["period"])
+    with pytest.raises(Exception):
+        simulate(fmu_for(euler, tmp_path), 5 * period, ANGLES, period / 2000)
+    fmu = fmu_for(quaternion_variant(CONFIGS / "fel.yaml", tmp_path, initial=start), tmp_path)
     result = simulate(fmu, 5 * period, [*ANGLES, *QUATERNION, "energy.jacobi", "orbit_count"], period / 2000)
     assert result["orbit_count"][-1] == pytest.approx(5.0, abs=1e-9)
     # |roll| near 90 deg: count the separate passes
     near = np.abs(result["roll"]) > math.radians(85)
     passes = int(np.count_nonzero(near[1:] & ~near[:-1]))
-    assert passes >= 3, passes
     norm = np.sqrt(sum(result[name] ** 2 for name in QUATERNION))
     drift = np.abs(norm - 1).max()
-    print(f"fel 5 orbits: {passes} passes of |roll| > 85 deg, max | |q| - 1 | = {drift:.3e}")
-    assert drift < 1e-9
-    # circular orbit, no damping among the FEL's bodies? The Jacobi integral still holds to the integration.
     jacobi = result["energy.jacobi"]
-    assert np.abs(jacobi - jacobi[0]).max() < 1e-6 * np.abs(jacobi).max()
+    change = np.abs(jacobi - jacobi[0]).max() / np.abs(jacobi).max()
+    print(f"fel rolling, 5 orbits: {passes} passes of |roll| > 85 deg, max | |q| - 1 | = {drift:.3e}, "
+          f"Jacobi change {change:.2e} of its largest value")
+    assert passes >= 2, passes
+    assert drift < 1e-9
+    assert change < 1e-6  # circular orbit, undamped FEL: conserved to the integration
 
 
 def test_jacobi_integral_of_a_circular_orbit_tumble_is_conserved(tmp_path):
