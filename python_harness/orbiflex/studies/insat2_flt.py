@@ -380,7 +380,7 @@ def _insat_open_loop(workspace, *, base, thermal_base, orbits):
     for slug, (data, label) in cases.items():
         flexible = any(body.kind in FLEXIBLE_KINDS for body in data.bodies)
         tips = INSAT_TIPS if flexible else ()
-        elastic_tips = INSAT_ELASTIC_TIPS if data.get("thermal") else ()
+        elastic_tips = INSAT_ELASTIC_TIPS if data.thermal else ()
         fmu = workspace.build(data, case=slug, comment=f"insat2-flt: uncontrolled, {label}")
         print(f"{workspace.name}: {slug}: {orbits:g} orbit(s)", file=sys.stderr, flush=True)
         result = simulate(fmu, orbits=orbits, outputs=["orbit_count", *ATTITUDE_NAMES, *tips, *elastic_tips],
