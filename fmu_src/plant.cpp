@@ -106,11 +106,14 @@ double Plant::modelTime() const {
 void Plant::evaluateModel() {
   refreshModel();
   if (evaluated_) return;
-  const int n = model_->coordinateCount();
-  if (!evaluate(*model_, *data_, modelTime(), x_.head(n), x_.tail(n), inputs_)) {
+  const int n = model_->coordinateCount(), nq = model_->configurationCount();
+  if (!evaluate(*model_, *data_, modelTime(), x_.head(nq), x_.tail(n), inputs_)) {
     std::ostringstream os;
     os << "equations of motion failed at t = " << time_ << " s: ";
-    if (std::abs(std::cos(x_(1))) < kSingularityError)
+    if (model_->quaternion())
+      os << "the mass matrix is not positive definite or a value is not finite (quaternion = (" << x_(0) << ", "
+         << x_(1) << ", " << x_(2) << ", " << x_(3) << "))";
+    else if (std::abs(std::cos(x_(1))) < kSingularityError)
       os << "the attitude is at the Euler-angle singularity of the pitch-roll-yaw sequence (roll = " << degrees(x_(1))
          << ", |cos roll| = " << std::abs(std::cos(x_(1))) << "): pitch and yaw are not distinct there";
     else
@@ -122,8 +125,9 @@ void Plant::evaluateModel() {
   evaluated_ = true;
 }
 
-// One warning each time the attitude comes near the singularity.
+// One warning each time the attitude comes near the singularity (Euler angles only: a quaternion has none).
 void Plant::watchSingularity() {
+  if (model_->quaternion()) return;
   const double c = std::abs(std::cos(x_(1)));
   if (c < kSingularityWarning && !nearSingularity_) {
     std::ostringstream os;
@@ -146,13 +150,13 @@ double Plant::get(const Variable& v) {
     case Binding::Solver: return solver_.value(v);
     case Binding::Derivative: {
       evaluateModel();
-      const int n = model_->coordinateCount();
-      return v.index < n ? x_(n + v.index) : data_->qdd(v.index - n);
+      const int nq = model_->configurationCount();
+      return v.index < nq ? data_->configurationRate(v.index) : data_->qdd(v.index - nq);
     }
     case Binding::Output:
       evaluateModel();
       if (v.output == OutputKind::FltMass || v.output == OutputKind::FltForce) reducedDynamics(*model_, *data_);
-      return outputValue(*model_, *data_, x_, v);
+      return outputValue(*model_, *data_, v);
   }
   return 0;
 }
@@ -200,21 +204,19 @@ void Plant::setStates(const double x[]) {
 
 void Plant::getDerivatives(double dx[]) {
   evaluateModel();
-  const int n = model_->coordinateCount();
-  for (int i = 0; i < n; ++i) {
-    dx[i] = x_(n + i);
-    dx[n + i] = data_->qdd(i);
-  }
+  const int n = model_->coordinateCount(), nq = model_->configurationCount();
+  for (int i = 0; i < nq; ++i) dx[i] = data_->configurationRate(i);
+  for (int i = 0; i < n; ++i) dx[nq + i] = data_->qdd(i);
 }
 
 EventUpdate Plant::newDiscreteStates() {
   refreshModel();
-  const int n = model_->coordinateCount();
+  const int n = model_->coordinateCount(), nq = model_->configurationCount();
   const double t = time_ - startTime_;
   // A constant-rate deployment starts or stops now: its impulse changes the rates.
   EventUpdate update;
   update.statesChanged = std::abs(t - pendingEvent_) <= eventTolerance(t) &&
-                         applyDeploymentImpulse(*model_, *data_, t, x_.head(n), x_.tail(n));
+                         applyDeploymentImpulse(*model_, *data_, t, x_.head(nq), x_.tail(n));
   if (update.statesChanged) {
     evaluated_ = false;
     processedEvent_ = t;
