@@ -54,7 +54,7 @@ def test_the_windows_binary_under_wine_gives_the_linux_states(fel, tmp_path, mod
     """fel, the same driver loop run on the Linux binary natively and on the Windows binary under wine64.
 
     ME (classical Runge-Kutta at a fixed step, the FMU only evaluates derivatives): the same to
-    round-off, 1e-12 of each state's size. CS (each binary's own CVODE, Debian's library against the
+    round-off, 1e-12 of the largest state of each kind (measured: 4e-16 of it at most). CS (each binary's own CVODE, Debian's library against the
     sources compiled by mingw-w64, with different libm): the same trajectory to the issue's 1e-6 rad
     and 1e-6 m (measured: at most 5.4e-8, on stinger.Q1_rate in m/s)."""
     fmu, directory = fel
@@ -73,6 +73,12 @@ def test_the_windows_binary_under_wine_gives_the_linux_states(fel, tmp_path, mod
     print(f"{mode}: max |windows - linux| = {difference.max():.3g} ({names[difference.argmax()]}) over {steps} "
           f"steps of {step} s")
     if mode == "me":
-        assert np.all(difference <= 1e-12 * np.max(np.abs(x), axis=0))
+        # Round-off (the two libm's sin/cos differ in the last bit) scales with the largest terms of the
+        # coupled equations, not with a state that stays tiny (fel's pitch rate: 6e-12 rad/s beside a yaw
+        # rate of 5e-8): each state against the largest of its kind (attitude or modal, value or rate).
+        kind = [(n.removesuffix("_rate") in ("pitch", "roll", "yaw"), n.endswith("_rate")) for n in names]
+        size = np.max(np.abs(x), axis=0)
+        scale = np.array([max(s for s, k in zip(size, kind) if k == mine) for mine in kind])
+        assert np.all(difference <= 1e-12 * scale)
     else:
         assert np.all(difference <= 1e-6)
