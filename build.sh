@@ -110,6 +110,6 @@ case "$mode" in
     ;;
   test)
     echo "== test suite"
-    python3 -m pytest -q tests
+    python3 -m pytest -q --durations=15 tests
     ;;
 esac
