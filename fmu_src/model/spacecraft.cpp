@@ -247,6 +247,7 @@ void validateSurface(const BodySpec& b) {
       }
       break;
     case BodyKind::PointMass: throw std::invalid_argument(w + ": a point mass has no surface");
+    case BodyKind::Modal: throw std::invalid_argument(w + ": the environment on a modal (FE) body is not supported yet");
   }
 }
 }  // namespace
