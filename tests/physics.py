@@ -39,17 +39,20 @@ def check_tool(*args: str) -> list[dict]:
     return [json.loads(line) for line in text.splitlines()]
 
 
-def assert_matches_the_lagrangian(config_json: Path, *, bound: float, samples: int = 3) -> None:
-    """``orbiflex-check lagrangian`` at ``samples`` random states: the fast M and forces within
-    ``bound`` of the slow Lagrangian path's, M symmetric and positive definite."""
+def assert_matches_the_lagrangian(config_json: Path, *, bound: float, samples: int = 3) -> list[dict]:
+    """``orbiflex-check lagrangian`` at ``samples`` random states: the fast M, forces and
+    accelerations within ``bound`` of the slow Lagrangian path's (its accelerations from a dense
+    Cholesky solve), M symmetric and positive definite. Returns the rows."""
     rows = check_tool("lagrangian", str(config_json), str(samples))
     assert len(rows) == samples
     for row in rows:
         assert row["ok"]
         assert row["mass_error"] < bound, row
         assert row["force_error"] < bound, row
+        assert row["acceleration_error"] < bound, row
         assert row["asymmetry"] < 1e-14, row
         assert row["min_scaled_eigenvalue"] > 0, row
+    return rows
 
 
 def normalized_json(config: Path, directory: Path) -> Path:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from orbiflex.benchmark import hub_and_beams, normalized
 from orbiflex.fmu import PlantFunction
 from physics import (CONFIGS, DATA, assert_matches_the_lagrangian, check_tool, fmu_for, libration_frequencies, linearize,
                      normalized_json)
@@ -27,6 +28,38 @@ def test_fast_equations_match_the_differentiated_lagrangian(config, tmp_path):
 def test_derivative_evaluation_allocates_nothing(config, tmp_path):
     (row,) = check_tool("allocations", str(normalized_json(config, tmp_path)))
     assert row["allocations_per_evaluation"] == 0
+
+
+def two_level_tree():
+    """A rigid hub with four 4-mode booms, each carrying a 4-mode beam at its tip (67 coordinates):
+    a tip beam's modes meet its own boom's, the attitude's and nobody else's."""
+    config = hub_and_beams(4, 4)
+    for b in range(4):
+        config["bodies"].append({"name": f"tip{b}", "kind": "beam", "parent": f"beam{b}", "attach": [20.0, 0.0, 0.0],
+                                 "orientation": [0.0, 0.0, 30.0], "mass": 5.0, "length": 10.0,
+                                 "frequency": 0.5 + 0.1 * b, "modes": 4})
+    config["name"] = "hub_two_level"
+    return config
+
+
+@pytest.mark.parametrize("config", [hub_and_beams(7, 4), two_level_tree()], ids=["hub_7x4", "hub_two_level"])
+def test_large_trees_are_solved_by_the_tree_factorization(config, tmp_path):
+    """Trees large enough for the tree-sparse factorization of the augmented mass matrix
+    (tree_solver.hpp): accelerations against a dense solve of the Lagrangian equations, directional
+    derivatives against differences, no allocation."""
+    spec = normalized(config, tmp_path)
+    rows = assert_matches_the_lagrangian(spec, bound=1e-12, samples=2)
+    assert all(row["tree_factorization"] for row in rows)
+    for row in check_tool("jacobian", str(spec), "1"):
+        assert row["ok"] and row["max_error"] < 1e-6, row
+    (row,) = check_tool("allocations", str(spec))
+    assert row["allocations_per_evaluation"] == 0
+
+
+@pytest.mark.parametrize("name", ["insat2", "pmc"])
+def test_small_trees_keep_the_dense_cholesky(name, tmp_path):
+    (row,) = check_tool("lagrangian", str(normalized_json(CONFIGS / f"{name}.yaml", tmp_path)), "1")
+    assert not row["tree_factorization"]
 
 
 def test_mode_shapes_satisfy_their_boundary_conditions():

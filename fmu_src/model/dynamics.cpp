@@ -11,7 +11,7 @@
 namespace orbiflex {
 
 template <class S> DataT<S>::DataT(const Model& model)
-    : solver(model.coordinateCount(), 1), solverFlexible(model.coordinateCount() - 3, 4) {
+    : solver(model), solverFlexible(model.coordinateCount() - 3, 4) {
   const int n = model.coordinateCount(), nc = n + model.prescribedCount();
   body.resize(model.bodyCount());
   for (int k = 0; k < model.bodyCount(); ++k) {
@@ -236,7 +236,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   }
 
   d.massQ = d.massExt.topLeftCorner(n, n);
-  if (!d.solver.compute(d.massQ)) return false;
+  if (!d.solver.compute(d.massQ, d.momentum.leftCols(n), M)) return false;  // tree_solver.hpp
   d.qdd = d.rhs;
   d.solver.solveInPlace(d.qdd);
   d.qddExt.head(n) = d.qdd;

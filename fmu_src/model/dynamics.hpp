@@ -10,6 +10,7 @@
 #include "environment.hpp"
 #include "model.hpp"
 #include "positive_solver.hpp"
+#include "tree_solver.hpp"
 
 namespace orbiflex {
 
@@ -76,7 +77,7 @@ template <class S> struct DataT {
   Vector prescribedAcc;       // (theta_dd, slew accelerations); time only, in S to multiply massExt
   Vector rhs, qdd, scratchQ, scratchExt;
   Vector configurationRate;   // q_dot of the configuration: the speeds, or (1/2 q ⊗ omega, modal rates)
-  PositiveSolver<S> solver;   // of massQ
+  TreeSolver<S> solver;       // of massQ (with the momentum: tree_solver.hpp)
   MatrixX<S> massQ;           // n x n
   // Eq. (5.8a): the dynamics reduced to the librational coordinates,
   // M~ q_r_dd + F~ = Q_r, from the states alone (no control torque in F~);

@@ -571,11 +571,16 @@ int lagrangianCheck(const Model& model, int samples) {
     const double massError = dM.cwiseAbs().maxCoeff();
     const double forceError = (rf - rs).cwiseAbs().maxCoeff() / rs.cwiseAbs().maxCoeff();
     const double asym = (data.massQ - data.massQ.transpose()).cwiseAbs().maxCoeff() / data.massQ.cwiseAbs().maxCoeff();
+    // The accelerations (the fast path's solver, tree_solver.hpp) against a dense Cholesky solve of the slow
+    // path's equations, as sqrt(M_ii) qdd_i relative to the largest.
+    const VectorXd accelSlow = Mslow.llt().solve(rhsSlow).cwiseQuotient(scale), accel = data.qdd.cwiseQuotient(scale);
+    const double accelerationError = (accel - accelSlow).cwiseAbs().maxCoeff() / accelSlow.cwiseAbs().maxCoeff();
     const MatrixXd scaled = scale.asDiagonal() * data.massQ * scale.asDiagonal();
     const double minEig = Eigen::SelfAdjointEigenSolver<MatrixXd>(scaled).eigenvalues().minCoeff();
     std::printf("{\"sample\": %d, \"ok\": %s, \"mass_error\": %.3e, \"force_error\": %.3e, \"asymmetry\": %.3e, "
-                "\"min_scaled_eigenvalue\": %.6e}\n",
-                sample, ok ? "true" : "false", massError, forceError, asym, minEig);
+                "\"acceleration_error\": %.3e, \"tree_factorization\": %s, \"min_scaled_eigenvalue\": %.6e}\n",
+                sample, ok ? "true" : "false", massError, forceError, asym, accelerationError,
+                data.solver.usesTree() ? "true" : "false", minEig);
   }
   return 0;
 }
