@@ -72,6 +72,7 @@ import contextlib
 import csv
 import difflib
 import hashlib
+import io
 import itertools
 import json
 import logging
@@ -79,6 +80,8 @@ import math
 import os
 import shutil
 import tempfile
+import time
+import zipfile
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -95,6 +98,7 @@ from ..simulation.plots import TIP_SUFFIXES
 from ..fmu.model_description import continuous_state_names, load_model_description, output_names, start_value, \
     variable_units
 from ..simulation.simulate import markdown_cell, parse_assignments
+from .schedule import CostOrder
 
 import matplotlib.pyplot as plt  # noqa: E402,I001  (after .plots has chosen the Agg backend)
 
@@ -659,7 +663,12 @@ def _plan(spec, model_description):
 
 
 def _evaluate_with_dask(fmu, plan, points, *, workers, scheduler):
-    """Yield the rows of ``points`` as Dask finishes them (a local cluster unless ``scheduler``)."""
+    """Yield the rows of ``points`` as Dask finishes them (a local cluster unless ``scheduler``).
+
+    One point per worker thread at a time, the next one chosen when one finishes, dearest expected
+    first (:class:`.schedule.CostOrder`, from the CPU seconds of the points finished so far), so
+    that no dear point is left to run alone at the end.
+    """
     if not points:
         return
     from dask.distributed import Client, LocalCluster, as_completed
@@ -675,17 +684,36 @@ def _evaluate_with_dask(fmu, plan, points, *, workers, scheduler):
         shipped = _FmuPayload.of(fmu)
         payload = client.scatter(shipped, broadcast=True)
         stack.callback(client.run, _remove_shipped, shipped.directory().name)
-        futures = {client.submit(_evaluate_shipped, payload, plan, point, pure=False): point for point in points}
-        for future in as_completed(futures):
+        order = CostOrder(plan.axes, points)
+        running = {}
+        finished = as_completed()
+
+        def hand_out():
+            """Submit points until every worker thread has one (one at least: workers may join later)."""
+            while order and len(running) < max(1, sum(client.nthreads().values())):
+                point = order.pop()
+                future = client.submit(_evaluate_shipped, payload, plan, point, pure=False)
+                running[future] = point
+                finished.add(future)
+
+        hand_out()
+        for future in finished:
+            point = running.pop(future)
             try:
-                yield future.result()
+                row, seconds = future.result()
+                order.record(point, seconds)
             except Exception as error:  # noqa: BLE001 -- a lost worker fails its point, not the sweep
-                yield {**dict(zip((axis.name for axis in plan.axes), futures[future])), **_failed(plan, error)}
+                row = {**dict(zip((axis.name for axis in plan.axes), point)), **_failed(plan, error)}
+            hand_out()   # before the caller writes the row: no worker waits for it
+            yield row
 
 
 @dataclass(frozen=True)
 class _FmuPayload:
-    """The FMU's bytes, sent once to every worker (which need not share this file system)."""
+    """The FMU as sent once to every worker (which need not share this file system): its entries
+    but the sources (a worker runs the binaries), stored uncompressed, since every point unpacks
+    it again (:class:`orbiflex.fmu.plant.FmuInstance`): copying ~5 MB of binaries costs a fifth
+    of inflating them."""
 
     name: str
     data: bytes
@@ -694,7 +722,12 @@ class _FmuPayload:
     @classmethod
     def of(cls, path):
         """The payload of an FMU file."""
-        data = Path(path).read_bytes()
+        buffer = io.BytesIO()
+        with zipfile.ZipFile(path) as fmu, zipfile.ZipFile(buffer, "w", zipfile.ZIP_STORED) as payload:
+            for entry in fmu.infolist():
+                if not entry.filename.startswith("sources/"):
+                    payload.writestr(entry.filename, fmu.read(entry), compress_type=zipfile.ZIP_STORED)
+        data = buffer.getvalue()
         return cls(name=Path(path).name, data=data, digest=hashlib.sha256(data).hexdigest()[:16])
 
     def directory(self):
@@ -718,8 +751,10 @@ def _remove_shipped(name):
 
 
 def _evaluate_shipped(payload, plan, point):
-    """:func:`evaluate_point` on a Dask worker, from the shipped FMU."""
-    return evaluate_point(payload.path(), plan, point)
+    """:func:`evaluate_point` on a Dask worker, from the shipped FMU; the row and the CPU seconds it took."""
+    start = time.thread_time()
+    row = evaluate_point(payload.path(), plan, point)
+    return row, time.thread_time() - start
 
 
 # --------------------------------------------------------------------------
