@@ -19,8 +19,11 @@
   0.05`` as run by default (continuous, Model Exchange) and sampled every second (Co-Simulation),
   FMU builds included (``--no-loop`` skips these);
 * the points per minute of a co-design sweep on one and on two Dask workers, with the CPU
-  seconds the workers got per second (below the number of workers: another process had the
-  cores; ``--no-sweep`` skips it).
+  seconds per second each worker got, this process got (the client, the local cluster's
+  scheduler and nannies, the FMU build and the report) and every other process of the machine
+  got (the workers' add up to their number only when nothing else wants the cores), and the
+  ratio two workers can reach at most with the run's serial part, the FMU build and the report
+  (``--no-sweep`` skips it).
 
 Timings on a shared machine vary: each figure is the median of ``--repeats``
 rounds, and the ratios are taken within each round before the median.
@@ -232,19 +235,35 @@ def control_command_seconds(config, *, orbits=0.05, sample_time=1.0):
 
 
 def _cpu_seconds():
-    """This process's CPU time [s] (user and system), on a Dask worker."""
+    """This process's CPU time [s] (user and system, every thread): on a Dask worker, or here."""
     import resource
 
     usage = resource.getrusage(resource.RUSAGE_SELF)
     return usage.ru_utime + usage.ru_stime
 
 
+def _busy_cpu_seconds():
+    """CPU time [s] every process of this machine has had (all cores: busy, not idle or waiting)."""
+    import psutil
+
+    times = psutil.cpu_times()
+    return sum(times) - times.idle - getattr(times, "iowait", 0.0)
+
+
 def sweep_points_per_minute(spec, *, directory, workers=(1, 2)):
     """Points per minute of the sweep ``spec`` on a local Dask cluster of each size in ``workers``, the
     cluster started and its workers' imports done beforehand (a fresh output directory each, so
-    every point is computed). Returns ``{workers: (points per minute, the workers' CPU seconds per
-    wall second)}``: on an idle machine the second is the number of workers; less, another process had
-    the cores."""
+    every point is computed), and who had the cores meanwhile.
+
+    Returns
+    -------
+    dict
+        ``{workers: {"rate": points per minute, "workers": the CPU seconds of each worker,
+        "here": this process's (the client and the local cluster's scheduler and nannies, the FMU
+        build and the report), "others": every other process's on the machine, "wall": seconds}}``.
+        The CPU seconds per wall second of the workers add up to the number of workers when
+        nothing else wants the cores; those of this process and of the others say who else had them.
+    """
     import logging
 
     import matplotlib.pyplot  # noqa: F401  (imported before the clock starts: the sweep's plot needs it)
@@ -252,18 +271,32 @@ def sweep_points_per_minute(spec, *, directory, workers=(1, 2)):
 
     from .sweep.codesign import run_sweep
 
-    rates = {}
+    runs = {}
     for n in workers:
         with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                           silence_logs=logging.CRITICAL) as cluster, Client(cluster) as client:
             client.run(importlib.import_module, "orbiflex.sweep.codesign")
-            cpu = sum(client.run(_cpu_seconds).values())
+            before, here, busy = client.run(_cpu_seconds), _cpu_seconds(), _busy_cpu_seconds()
             start = time.perf_counter()
             report = run_sweep(spec, out_dir=directory / f"sweep-{n}", scheduler=cluster.scheduler_address,
                                progress=False)
             wall = time.perf_counter() - start
-            rates[n] = (60.0 * report.computed / wall, (sum(client.run(_cpu_seconds).values()) - cpu) / wall)
-    return rates
+            here, busy = _cpu_seconds() - here, _busy_cpu_seconds() - busy
+            spent = [seconds - before[worker] for worker, seconds in client.run(_cpu_seconds).items()]
+            runs[n] = {"rate": 60.0 * report.computed / wall, "workers": spent, "here": here,
+                       "others": max(busy - here - sum(spent), 0.0), "wall": wall}
+    return runs
+
+
+def sweep_serial_seconds(spec, *, directory):
+    """Wall seconds of the sweep ``spec`` rerun into ``directory``, where every point is computed:
+    what a run does besides the points (the FMU build, the table and the plot), no worker sharing it."""
+    from .sweep.codesign import run_sweep
+
+    start = time.perf_counter()
+    report = run_sweep(spec, out_dir=directory, serial=True, progress=False)
+    assert report.computed == 0, f"{directory} lacks {report.computed} points"
+    return time.perf_counter() - start
 
 
 #: The sweep the benchmark times: INSAT II under the FLT, 4 x 4 points of a few seconds each.
@@ -348,12 +381,19 @@ def main(argv=None):
         if insat2.exists() and not args.no_sweep:
             spec = tmp / "sweep.yaml"
             spec.write_text(yaml.safe_dump({"config": str(insat2), **BENCHMARK_SWEEP}), encoding="utf-8")
-            rates = sweep_points_per_minute(spec, directory=tmp)
+            runs = sweep_points_per_minute(spec, directory=tmp)
+            serial = sweep_serial_seconds(spec, directory=tmp / "sweep-1")
             points = int(np.prod([len(values) for values in BENCHMARK_SWEEP["grid"].values()]))
-            print(f"sweep of {points} insat2 FLT points on a local Dask cluster (started beforehand): "
-                  + ", ".join(f"{n} worker(s) {rate:.1f} points/min, {busy:.2f} worker CPU s per s"
-                              for n, (rate, busy) in rates.items())
-                  + f"; 2 / 1 workers: {rates[2][0] / rates[1][0]:.2f}x")
+            print(f"sweep of {points} insat2 FLT points on a local Dask cluster (started beforehand):")
+            for n, run in runs.items():
+                print(f"  {n} worker(s): {run['rate']:.1f} points/min; CPU s per wall s: workers "
+                      + " + ".join(f"{seconds / run['wall']:.2f}" for seconds in run["workers"])
+                      + f", this process (client, scheduler, nannies, build, report) {run['here'] / run['wall']:.2f}, "
+                      f"other processes {run['others'] / run['wall']:.2f}")
+            one, two = runs[1], runs[2]
+            print(f"  2 / 1 workers: {two['rate'] / one['rate']:.2f}x; the FMU build and the report, which no "
+                  f"worker shares, take {serial:.2f} s (a rerun with every point kept): with them 2 workers "
+                  f"reach at most {one['wall'] / (serial + (one['wall'] - serial) / 2):.2f}x")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return 0
