@@ -857,6 +857,7 @@ def _plot(path, rows, spec, plan):
     figure.suptitle(f"{spec.path.stem}: {spec.config.name}, {spec.controller['type']}, "
                     f"{spec.duration_orbits:g} orbit(s)")
     figure.tight_layout()
+    figure.set_layout_engine(None)   # tight_layout leaves a placeholder engine, for which savefig draws the figure twice
     figure.savefig(path, dpi=110)
     plt.close(figure)
     return path
