@@ -260,14 +260,15 @@ def sweep_points_per_minute(spec, *, directory, workers=(1, 2)):
     dict
         ``{workers: {"rate": points per minute, "workers": the CPU seconds of each worker,
         "here": this process's (the client and the local cluster's scheduler and nannies, the FMU
-        build and the report), "others": every other process's on the machine, "wall": seconds}}``.
+        build and the report), "others": every other process's on the machine, "wall": seconds,
+        and "busy" and "apart" of :func:`_points_phase`}}``.
         The CPU seconds per wall second of the workers add up to the number of workers when
         nothing else wants the cores; those of this process and of the others say who else had them.
     """
     import logging
 
     import matplotlib.pyplot  # noqa: F401  (imported before the clock starts: the sweep's plot needs it)
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client, LocalCluster, get_task_stream
 
     from .sweep.codesign import run_sweep
 
@@ -278,14 +279,31 @@ def sweep_points_per_minute(spec, *, directory, workers=(1, 2)):
             client.run(importlib.import_module, "orbiflex.sweep.codesign")
             before, here, busy = client.run(_cpu_seconds), _cpu_seconds(), _busy_cpu_seconds()
             start = time.perf_counter()
-            report = run_sweep(spec, out_dir=directory / f"sweep-{n}", scheduler=cluster.scheduler_address,
-                               progress=False)
+            with get_task_stream(client) as stream:
+                report = run_sweep(spec, out_dir=directory / f"sweep-{n}", scheduler=cluster.scheduler_address,
+                                   progress=False)
             wall = time.perf_counter() - start
             here, busy = _cpu_seconds() - here, _busy_cpu_seconds() - busy
             spent = [seconds - before[worker] for worker, seconds in client.run(_cpu_seconds).items()]
             runs[n] = {"rate": 60.0 * report.computed / wall, "workers": spent, "here": here,
-                       "others": max(busy - here - sum(spent), 0.0), "wall": wall}
+                       "others": max(busy - here - sum(spent), 0.0), "wall": wall,
+                       **_points_phase(stream.data, workers=n)}
     return runs
+
+
+def _points_phase(tasks, *, workers):
+    """From a Dask task stream: ``"busy"``, the share of the points phase (first point started to
+    last ended) the workers spent computing points, and ``"apart"`` [s], how far apart the workers'
+    last points ended (what a dear point left to run alone at the end costs)."""
+    spans = {}
+    for task in tasks:
+        if str(task["key"]).startswith("_evaluate_shipped"):
+            spans.setdefault(task["worker"], []).extend(
+                (part["start"], part["stop"]) for part in task["startstops"] if part["action"] == "compute")
+    first = min(start for parts in spans.values() for start, _ in parts)
+    ends = [max(stop for _, stop in parts) for parts in spans.values()]
+    computing = sum(stop - start for parts in spans.values() for start, stop in parts)
+    return {"busy": computing / (workers * (max(ends) - first)), "apart": max(ends) - min(ends)}
 
 
 def sweep_serial_seconds(spec, *, directory):
@@ -389,7 +407,8 @@ def main(argv=None):
                 print(f"  {n} worker(s): {run['rate']:.1f} points/min; CPU s per wall s: workers "
                       + " + ".join(f"{seconds / run['wall']:.2f}" for seconds in run["workers"])
                       + f", this process (client, scheduler, nannies, build, report) {run['here'] / run['wall']:.2f}, "
-                      f"other processes {run['others'] / run['wall']:.2f}")
+                      f"other processes {run['others'] / run['wall']:.2f}; the workers computed points "
+                      f"{100 * run['busy']:.0f} % of the points phase, their last points ended {run['apart']:.2f} s apart")
             one, two = runs[1], runs[2]
             print(f"  2 / 1 workers: {two['rate'] / one['rate']:.2f}x; the FMU build and the report, which no "
                   f"worker shares, take {serial:.2f} s (a rerun with every point kept): with them 2 workers "

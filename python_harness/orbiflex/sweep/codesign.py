@@ -58,6 +58,9 @@ Metrics per point (columns of ``results.csv``, units in brackets):
 * ``pointing error`` [m]: ``pointing.total`` (Eq. 4.5) at ``pointing_at_orbits`` (default the
   end of the run), when the configuration has a pointing block.
 
+On Dask, each worker thread gets one point at a time, the dearest expected first
+(:mod:`orbiflex.sweep.schedule`); the rows do not depend on the order.
+
 A point that fails (the FMU rejects a parameter, the integration fails, a worker dies) is
 recorded with ``status`` ``failed``, its error and NaN metrics; it never stops the others.
 ``results.csv`` is rewritten atomically after every finished point, so a crash keeps every
@@ -690,7 +693,8 @@ def _evaluate_with_dask(fmu, plan, points, *, workers, scheduler):
 
         def hand_out():
             """Submit points until every worker thread has one (one at least: workers may join later)."""
-            while order and len(running) < max(1, sum(client.nthreads().values())):
+            threads = max(1, sum(client.nthreads().values()))
+            while order and len(running) < threads:
                 point = order.pop()
                 future = client.submit(_evaluate_shipped, payload, plan, point, pure=False)
                 running[future] = point
