@@ -243,11 +243,12 @@ def _cpu_seconds():
 
 
 def _busy_cpu_seconds():
-    """CPU time [s] every process of this machine has had (all cores: busy, not idle or waiting)."""
+    """CPU time [s] every process of this machine has had (all cores: busy, not idle or waiting;
+    Linux counts a virtual machine's guest time in user time too)."""
     import psutil
 
-    times = psutil.cpu_times()
-    return sum(times) - times.idle - getattr(times, "iowait", 0.0)
+    times = psutil.cpu_times()._asdict()
+    return sum(seconds for name, seconds in times.items() if name not in ("idle", "iowait", "guest", "guest_nice"))
 
 
 def sweep_points_per_minute(spec, *, directory, workers=(1, 2)):
