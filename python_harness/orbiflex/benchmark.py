@@ -409,7 +409,8 @@ def main(argv=None):
                       + " + ".join(f"{seconds / run['wall']:.2f}" for seconds in run["workers"])
                       + f", this process (client, scheduler, nannies, build, report) {run['here'] / run['wall']:.2f}, "
                       f"other processes {run['others'] / run['wall']:.2f}; the workers computed points "
-                      f"{100 * run['busy']:.0f} % of the points phase, their last points ended {run['apart']:.2f} s apart")
+                      f"{100 * run['busy']:.0f} % of the points phase"
+                      + (f", their last points ended {run['apart']:.2f} s apart" if n > 1 else ""))
             one, two = runs[1], runs[2]
             print(f"  2 / 1 workers: {two['rate'] / one['rate']:.2f}x; the FMU build and the report, which no "
                   f"worker shares, take {serial:.2f} s (a rerun with every point kept): with them 2 workers "
