@@ -49,7 +49,8 @@ TreeFactor::TreeFactor(const Model& model) : n_(model.coordinateCount()) {
   permuted_ = Eigen::VectorXd::Zero(size);
 }
 
-bool TreeFactor::factor(const Eigen::MatrixXd& mass, const Eigen::Ref<const Eigen::Matrix3Xd>& u, double totalMass) {
+bool TreeFactor::factor(const Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>& mass,
+                        const Eigen::Ref<const Eigen::Matrix3Xd>& u, double totalMass) {
   const int size = n_ + 3, nl = leafCount_, ld = static_cast<int>(factor_.outerStride());
   double* L = factor_.data();
   // K by positions, lower triangle: A = M + U^T U / m on the leaves' pattern and the whole root block.

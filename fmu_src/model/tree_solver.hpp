@@ -39,7 +39,8 @@ class TreeFactor {
   bool pays() const { return pays_; }
   // Cholesky of K from M and U (3 x n); false unless every pivot is positive (a NaN pivot
   // passes: the caller checks the solution).
-  bool factor(const Eigen::MatrixXd& mass, const Eigen::Ref<const Eigen::Matrix3Xd>& u, double totalMass);
+  bool factor(const Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>& mass,
+              const Eigen::Ref<const Eigen::Matrix3Xd>& u, double totalMass);
   // M x = b in place (K [x; z] = [b; 0]).
   void solveInPlace(Eigen::Ref<Eigen::VectorXd> x) const;
 
@@ -59,7 +60,8 @@ template <> class TreeSolver<double> {
  public:
   explicit TreeSolver(const Model& model) : tree_(model), dense_(model.coordinateCount(), 1) {}
   bool usesTree() const { return tree_.pays(); }
-  bool compute(const Eigen::MatrixXd& mass, const Eigen::Ref<const Eigen::Matrix3Xd>& u, double totalMass) {
+  bool compute(const Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>& mass,
+               const Eigen::Ref<const Eigen::Matrix3Xd>& u, double totalMass) {
     return tree_.pays() ? tree_.factor(mass, u, totalMass) : dense_.compute(mass);
   }
   void solveInPlace(Eigen::Ref<Eigen::VectorXd> x) const {
