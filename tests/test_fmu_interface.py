@@ -144,3 +144,29 @@ def test_the_benchmark_reference_oscillator_is_an_fmu_of_x_dd_equal_minus_omega_
         assert list(instance.derivatives([0.3, -0.7])) == [-0.7, -2.5 ** 2 * 0.3]
     finally:
         instance.close()
+
+
+def test_reuse_keeps_an_fmu_of_the_same_content_and_rebuilds_any_other(tmp_path):
+    """``build_fmu(..., reuse=True)`` (what ``orbiflex control`` builds with) keeps an FMU packaged from
+    the same content, and packages a new one when the configuration or the controller differs."""
+    from orbiflex.fmu import build_controller_fmu, build_fmu
+    from orbiflex.fmu.build import REPO
+
+    config, other = REPO / "configs" / "rigid_satellite.yaml", REPO / "configs" / "insat2.yaml"
+    plant = build_fmu(config, tmp_path / "plant.fmu")
+    built = plant.stat().st_ino
+    assert build_fmu(config, plant, reuse=True).stat().st_ino == built              # kept
+    assert build_fmu(config, plant).stat().st_ino != built                          # reuse off: packaged again
+    built = plant.stat().st_ino
+    assert build_fmu(other, plant, reuse=True).stat().st_ino != built               # another spacecraft
+    assert read_model_description(str(plant)).modelName == read_model_description(
+        str(build_fmu(other, tmp_path / "insat2.fmu"))).modelName
+
+    controller = build_controller_fmu(config, "flt", tmp_path / "flt.fmu", parameters={"kp.pitch": 1e-4}, reuse=True)
+    built = controller.stat().st_ino
+    assert build_controller_fmu(config, "flt", controller, parameters={"kp.pitch": 1e-4},
+                                reuse=True).stat().st_ino == built
+    assert build_controller_fmu(config, "flt", controller, parameters={"kp.pitch": 2e-4},
+                                reuse=True).stat().st_ino != built                  # another gain
+    with zipfile.ZipFile(controller) as z:
+        assert json.loads(z.read("resources/controller.json"))["parameters"]["kp.pitch"] == 2e-4

@@ -225,7 +225,7 @@ def simulate_cosimulation_loop(fmu_path, controllers, *, t_end, rtol=1e-10, para
                     raise SimulationError(f"plant input {name} is set by both {owner[name]} and {block.name}")
                 owner[name] = block.name
         read_plant = {block: plant.reader([plant.vr(n) for n in block.reads]) for block in blocks}
-        input_index = {name: j for j, name in enumerate(plant.input_names)}
+        input_slots = {block: np.array([plant.input_names.index(n) for n in block.writes]) for block in blocks}
         write_inputs = plant.writer([plant.vr(n) for n in plant.input_names])
         read_states = plant.reader([plant.vr(n) for n in plant.state_names])
         read_record = plant.reader([plant.vr(n) for n in record])
@@ -241,9 +241,9 @@ def simulate_cosimulation_loop(fmu_path, controllers, *, t_end, rtol=1e-10, para
                 if not _is_multiple(t, block.sample_time) or _same_time(t, t_end):
                     continue
                 out = block.respond(read_plant[block]())
-                if not np.all(np.isfinite(out)):
+                if not np.isfinite(out).all():
                     raise SimulationError(f"{block.name} returned non-finite outputs {out} at t = {t:.6g} s")
-                u[[input_index[n] for n in block.writes]] = out
+                u[input_slots[block]] = out
                 block.fmu.step_to(t + block.sample_time)
             times.append(t)
             states.append(read_states())

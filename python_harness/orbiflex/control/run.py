@@ -86,7 +86,8 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
     rtol : float, optional
         Integration tolerance.
     fmu_dir : path-like, optional
-        Where the FMUs are built (default ``build/fmus``).
+        Where the FMUs are built (default ``build/fmus``); one there built from the same content is
+        reused (:func:`orbiflex.fmu.build.build_fmu`).
     loop : path-like, optional
         A loop file of controller FMUs and their connections (:func:`orbiflex.control.loop_blocks.load_loop`)
         instead of ``kind``.
@@ -116,7 +117,7 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
         raise SimulationError(f"{config}: orbiflex control needs a YAML configuration (it builds the controller "
                               "FMU for it)")
     out = Path(fmu_dir) if fmu_dir else REPO / "build" / "fmus"
-    plant = build_fmu(config, out / f"{config.stem}.fmu")
+    plant = build_fmu(config, out / f"{config.stem}.fmu", reuse=True)
     parameters = dict(parameters or {})
     with PlantFunction(plant, parameters=parameters) as p:
         period = float(p.get(["orbit.period"])[0])
@@ -137,7 +138,7 @@ def run_control(config, kind, *, orbits=0.01, gains=None, switch_on_time=None, b
             options = {"bandwidth": bandwidth, "plant_fmu": plant,
                        **({"torque_max": torque_max} if torque_max is not None else {})}
         path = build_controller_fmu(config, kind, out / f"{config.stem}_{kind}.fmu", parameters=fmu_parameters,
-                                    **options)
+                                    reuse=True, **options)
         controller = ControllerFmu(path)
         torques = _BODY_TORQUES if kind == "pd" else ATTITUDE_INPUTS
     t_end = orbits * period

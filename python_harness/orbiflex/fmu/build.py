@@ -6,6 +6,7 @@ and a ``modelDescription.xml`` rendered from the core's own variable table.
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import subprocess
@@ -77,7 +78,7 @@ def generation_tool(windows: bool) -> str:
 
 
 def build_fmu(config_path: str | os.PathLike | Spacecraft, output: str | os.PathLike | None = None, *,
-              controller: dict | None = None, fmi_version: int = 2) -> Path:
+              controller: dict | None = None, fmi_version: int = 2, reuse: bool = False) -> Path:
     """Build ``OUTPUT`` (default ``build/fmus/<name>.fmu``) from a YAML configuration or a Spacecraft.
 
     Parameters
@@ -93,6 +94,10 @@ def build_fmu(config_path: str | os.PathLike | Spacecraft, output: str | os.Path
         :func:`orbiflex.fmu.controllers.controller_resources`).
     fmi_version : 2 or 3
         FMI 2.0 (default) or FMI 3.0; the same binary serves both.
+    reuse : bool, optional
+        Keep an existing ``output`` built from the same content (the model description, resources,
+        core library, sources and Windows library: their digest is the FMU's zip comment) instead
+        of packaging it again.
 
     Returns
     -------
@@ -124,21 +129,45 @@ def build_fmu(config_path: str | os.PathLike | Spacecraft, output: str | os.Path
             raise BuildError(f"{what}: {error}") from None
         extra = {source.name: spacecraft.to_yaml().encode() if isinstance(config_path, Spacecraft)
                  else source.read_bytes()}
+        key = _content_digest(xml, resources, extra, source_fmu.digest(sources), windows)
+        if reuse and _zip_comment(output) == key:
+            return output
         package_fmu(resources, xml, output, model_identifier=identifier, fmi_version=fmi_version, sources=sources,
-                    units=units, windows=windows, extra_resources=extra)
+                    units=units, windows=windows, extra_resources=extra, comment=key)
     return output
+
+
+def _content_digest(xml: str, resources: Path, extra_resources: dict, sources_digest: str,
+                    windows: Path | None) -> bytes:
+    """SHA-256 over what an FMU is made of (its sources by their digest, the Windows library by
+    its presence: it is built from those sources), as the FMU's zip comment."""
+    h = hashlib.sha256(xml.encode())
+    for name, data in [*((r.name, r.read_bytes()) for r in sorted(resources.iterdir())), *extra_resources.items()]:
+        h.update(b"\0" + name.encode() + b"\0" + data)
+    h.update(core_binary("orbiflex.so").read_bytes() + sources_digest.encode() + bytes([windows is not None]))
+    return h.hexdigest().encode()
+
+
+def _zip_comment(path: Path) -> bytes | None:
+    """The zip comment of the archive ``path``, None when there is no readable one."""
+    try:
+        with zipfile.ZipFile(path) as z:
+            return z.comment
+    except (OSError, zipfile.BadZipFile):
+        return None
 
 
 def package_fmu(resources: Path, xml: str, output: Path, *, model_identifier: str, fmi_version: int = 2,
                 sources: dict | None = None, units: list[str] = (), windows: Path | None = None,
-                extra_resources: dict | None = None) -> Path:
+                extra_resources: dict | None = None, comment: bytes = b"") -> Path:
     """Zip modelDescription.xml, the core library for Linux (and ``windows``, the cross-compiled one),
     named after ``model_identifier``, ``sources`` (``{path in sources/: file}``, with the build
     description of ``units``) and ``resources`` (plus ``extra_resources``, ``{name: bytes}``) into
-    ``output``, replacing it only once complete."""
+    ``output`` with the zip comment ``comment``, replacing it only once complete."""
     partial = output.with_name(f"{output.name}.{os.getpid()}.partial")   # one per process: parallel test workers
     binaries = BINARY_DIRECTORY[fmi_version]
     with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
+        z.comment = comment
         z.writestr("modelDescription.xml", xml)
         z.write(core_binary("orbiflex.so"), f"{binaries['linux']}/{model_identifier}.so")
         if windows is not None:

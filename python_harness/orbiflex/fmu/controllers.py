@@ -134,13 +134,13 @@ def system_inertia(config_path, plant_fmu=None):
             return plant.get(["system_inertia.xx", "system_inertia.yy", "system_inertia.zz"])
 
 
-def build_controller_fmu(config_path, kind, output=None, *, fmi_version=2, **options):
+def build_controller_fmu(config_path, kind, output=None, *, fmi_version=2, reuse=False, **options):
     """Build a controller FMU (FMI 2.0 by default, or 3.0) for a spacecraft; returns its path.
 
-    ``output`` defaults to ``build/fmus/<config>_<kind>.fmu``; ``options`` are
-    those of :func:`controller_resources`. Bad parameter names or values are
-    reported with the parameter's name before anything is written.
+    ``output`` defaults to ``build/fmus/<config>_<kind>.fmu``; ``reuse`` is that of
+    :func:`orbiflex.fmu.build.build_fmu`; ``options`` are those of :func:`controller_resources`.
+    Bad parameter names or values are reported with the parameter's name before anything is written.
     """
     output = Path(output) if output else REPO / "build" / "fmus" / f"{Path(config_path).stem}_{kind}.fmu"
     return build_fmu(config_path, output, controller=controller_resources(config_path, kind, **options),
-                     fmi_version=fmi_version)
+                     fmi_version=fmi_version, reuse=reuse)

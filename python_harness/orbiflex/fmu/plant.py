@@ -12,12 +12,21 @@ import shutil
 import tempfile
 from pathlib import Path
 
+import fmpy
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import (FMU2Model, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Real, fmi2ValueReference, free)
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Real, fmi2ValueReference, fmi2Warning,
+                       free)
 
 from ..errors import SimulationError
+
+
+def _needed_by_an_instance(name):
+    """Whether an FMU's file ``name`` is unpacked for an instance: not its sources (~1500 files) nor
+    the binaries of other platforms (a 2-MB Windows DLL)."""
+    return not name.startswith("sources/") and (not name.startswith("binaries/")
+                                                or name.startswith(f"binaries/{fmpy.platform}/"))
 
 
 class FmuInstance:
@@ -31,7 +40,7 @@ class FmuInstance:
         self.path = Path(fmu_path)
         self.description = read_model_description(str(self.path))
         self._dir = extract(str(self.path), unzipdir=tempfile.mkdtemp(prefix="orbiflex-"),
-                            include=lambda name: not name.startswith("sources/"))   # ~1500 files an instance needs not
+                            include=_needed_by_an_instance)
         self.variables = {v.name: v for v in self.description.modelVariables}
         self.input_names = [name for name, v in self.variables.items() if v.causality == "input"]
         self.output_names = [name for name, v in self.variables.items() if v.causality == "output"]
@@ -108,27 +117,44 @@ class FmuInstance:
         return np.array(self._call(self._fmu.getDirectionalDerivative, list(unknowns), list(knowns),
                                    [float(s) for s in seed]))
 
+    def _c_function(self, name):
+        """The FMI function ``name`` called with its arguments after the component, through fmpy's
+        ctypes binding directly (argument types set by fmpy), without fmpy's Python wrapper: for the
+        loops, which call a few functions thousands of times. A status above warning is a
+        SimulationError with the FMU's own message, as :meth:`_call` raises."""
+        function, component = getattr(self._fmu.dll, name), self._fmu.component
+
+        def call(*args):
+            self._messages.clear()
+            status = function(component, *args)
+            if status > fmi2Warning:
+                raise SimulationError(f"{self.path.name}: "
+                                      + ("; ".join(self._messages) or f"{name} failed with status {status}"))
+        return call
+
     def reader(self, refs):
         """A function of no argument returning the real variables ``refs`` (value references) as an
         array: the ctypes arrays are made once, for a loop that reads the same values every step."""
         n = len(refs)
         vr, value = (fmi2ValueReference * n)(*refs), (fmi2Real * n)()
+        values, get = np.frombuffer(value, dtype=float, count=n), self._c_function("fmi2GetReal")
 
         def read():
             if n:
-                self._call(self._fmu.fmi2GetReal, self._fmu.component, vr, n, value)
-            return np.frombuffer(value, dtype=float, count=n).copy()
+                get(vr, n, value)
+            return values.copy()
         return read
 
     def writer(self, refs):
         """A function setting the real variables ``refs`` (value references) from a sequence, as :meth:`reader`."""
         n = len(refs)
         vr, value = (fmi2ValueReference * n)(*refs), (fmi2Real * n)()
+        values, set_real = np.frombuffer(value, dtype=float, count=n), self._c_function("fmi2SetReal")
 
-        def write(values):
+        def write(new):
             if n:
-                value[:] = [float(v) for v in values]
-                self._call(self._fmu.fmi2SetReal, self._fmu.component, vr, n, value)
+                values[:] = new
+                set_real(vr, n, value)
         return write
 
     def close(self):

@@ -24,6 +24,7 @@ class Slave(FmuInstance):
                 raise SimulationError(f"{self.path.name} does not provide Co-Simulation")
             self._instantiate(FMU2Slave, self.description.coSimulation)
             self._initialize(parameters, tolerance)
+            self._do_step = self._c_function("fmi2DoStep")
         except BaseException:
             self.close()
             raise
@@ -32,5 +33,5 @@ class Slave(FmuInstance):
     def step_to(self, t):
         """Advance from :attr:`time` to ``t`` [s] (one communication step); a step the FMU discards
         or fails is a SimulationError with its message."""
-        self._call(self._fmu.fmi2DoStep, self._fmu.component, self.time, t - self.time, 1)
+        self._do_step(self.time, t - self.time, 1)
         self.time = t
