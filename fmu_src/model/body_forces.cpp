@@ -28,32 +28,33 @@ template <class S> void bodyMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
 }
 
 // Kane's projection of the body mass matrix on the body's active columns,
-// MJ = Mk JL and MJJ = JL^T Mk JL. The columns are (Model::activeColumns) the
-// ng general ones (the parent's, the body's slew and deployment), on which
-// the body's modal rows of JL are zero, then its nk modal ones, on which JL
-// is the unit vector of the mode: there MJ is the column of Mk and MJJ a row
-// of MJ or the modal mass. Rows of JL: 6 rigid (V, Omega), nk modal, nx
-// thermal and deployment.
+// MJ = Mk JL and MJJ = JL^T Mk JL (its upper triangle). The columns are
+// (Model::activeColumns) the ng general ones (the parent's, the body's slew
+// and deployment), on which the body's modal rows of JL are zero, then its nk
+// modal ones, on which JL is the unit vector of the mode: there MJ is the
+// column of Mk and MJJ a row of MJ or the modal mass. Rows of JL: 6 rigid
+// (V, Omega), nk modal, nx thermal and deployment.
 template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
-  const int nk = bm.modeCount(), nx = bm.shapeCount() - nk;
+  const int nk = bm.modeCount(), rows = 6 + bm.shapeCount();
   const int na = static_cast<int>(b.JL.cols()), ng = na - nk;
-  const int rows = 6 + nk + nx;
   for (int c = 0; c < ng; ++c) {
     auto mj = b.MJ.col(c);
-    const auto rigid = b.JL.col(c).template head<6>();
-    for (int i = 0; i < rows; ++i) mj(i) = b.Mk.col(i).template head<6>().dot(rigid);  // Mk is symmetric
-    if (nx > 0)
-      for (int i = 0; i < rows; ++i) mj(i) += b.Mk.col(i).tail(nx).dot(b.JL.col(c).tail(nx));
-    // MJJ is symmetric: the general block's upper triangle here, the mirror below.
+    const Eigen::Matrix<S, 6, 1> rigid = b.JL.col(c).template head<6>();
+    mj.template head<6>().noalias() = b.Mk.template topLeftCorner<6, 6>() * rigid;
+    for (int i = 6; i < rows; ++i) mj(i) = b.Mk.col(i).template head<6>().dot(rigid);  // Mk is symmetric
+    for (int x = 6 + nk; x < rows; ++x) mj += b.Mk.col(x) * b.JL(x, c);  // thermal and deployment rows
+    const Eigen::Matrix<S, 6, 1> mjRigid = mj.template head<6>();
     for (int r = 0; r <= c; ++r) {
-      b.MJJ(r, c) = b.JL.col(r).template head<6>().dot(mj.template head<6>());
-      if (nx > 0) b.MJJ(r, c) += b.JL.col(r).tail(nx).dot(mj.tail(nx));
+      S v = b.JL.col(r).template head<6>().dot(mjRigid);
+      for (int x = 6 + nk; x < rows; ++x) v += b.JL(x, r) * mj(x);
+      b.MJJ(r, c) = v;
     }
   }
-  b.MJ.rightCols(nk) = b.Mk.middleCols(6, nk);
-  b.MJJ.topRightCorner(ng, nk) = b.MJ.block(6, 0, nk, ng).transpose();
-  b.MJJ.bottomRightCorner(nk, nk) = b.Mk.block(6, 6, nk, nk);
-  b.MJJ.template triangularView<Eigen::StrictlyLower>() = b.MJJ.transpose();
+  for (int s = 0; s < nk; ++s) {
+    b.MJ.col(ng + s) = b.Mk.col(6 + s);
+    for (int r = 0; r < ng; ++r) b.MJJ(r, ng + s) = b.MJ(6 + s, r);
+    for (int r = 0; r <= s; ++r) b.MJJ(ng + r, ng + s) = b.Mk(6 + r, 6 + s);
+  }
 }
 
 // Kane's generalized force of body k, local frame (V, Omega, zeta rows):

@@ -1,5 +1,6 @@
 #include "dynamics.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "body_forces.hpp"
@@ -34,6 +35,10 @@ template <class S> DataT<S>::DataT(const Model& model)
     b.Mk = MatrixX<S>::Zero(6 + nz, 6 + nz);
     b.MJ = MatrixX<S>::Zero(6 + nz, na);
     b.MJJ = MatrixX<S>::Zero(na, na);
+    const std::vector<int>& cols = model.activeColumns(k);
+    for (int c = 0; c < na; ++c)
+      for (int r = 0; r <= c; ++r)
+        b.massIndex.push_back(std::min(cols[r], cols[c]) + nc * std::max(cols[r], cols[c]));
     b.JF = VectorX<S>::Zero(na);
     b.force = VectorX<S>::Zero(6 + nz);
   }
@@ -43,7 +48,6 @@ template <class S> DataT<S>::DataT(const Model& model)
   prescribedAcc = VectorX<S>::Zero(model.prescribedCount());
   rhs = qdd = scratchQ = VectorX<S>::Zero(n);
   configurationRate = VectorX<S>::Zero(model.configurationCount());
-  massQ = MatrixX<S>::Zero(n, n);
   flexibleRhs = MatrixX<S>::Zero(n - 3, 4);
   slewAngle = Eigen::VectorXd::Zero(model.slewBodies().size());
   slewTorque = VectorX<S>::Zero(model.slewBodies().size());
@@ -130,16 +134,16 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   // Instantaneous centre of mass (Eq. 2.11) and the second moments about it.
   const double M = model.totalMass();
   d.cm.setZero();
-  for (int k = 0; k < model.bodyCount(); ++k)
-    d.cm += model.body(k).mass() * d.body[k].o + d.body[k].C * d.body[k].S;
-  d.cm /= M;
-  d.Nsys = -M * d.cm * d.cm.transpose();
+  d.Nsys.setZero();
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodyStateT<S>& b = d.body[k];
     const Vector3 CS = b.C * b.S;
-    d.Nsys += model.body(k).mass() * b.o * b.o.transpose() + b.o * CS.transpose() + CS * b.o.transpose() +
-              b.C * b.N * b.C.transpose();
+    const Matrix3 oCS = b.o * CS.transpose();
+    d.cm += model.body(k).mass() * b.o + CS;
+    d.Nsys += model.body(k).mass() * b.o * b.o.transpose() + oCS + oCS.transpose() + (b.C * b.N).lazyProduct(b.C.transpose());
   }
+  d.cm /= M;
+  d.Nsys -= M * d.cm * d.cm.transpose();
   d.inertiaSys = d.Nsys.trace() * Matrix3::Identity() - d.Nsys;  // Eq. (2.36)
   d.l = d.attitudeMatrix.row(1).transpose();  // Eq. (2.39): the local vertical Y_s in F_c
 
@@ -183,16 +187,26 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
       d.dragForce += Fd;
       d.dragTorque += b.o.cross(Fd) + b.C * drag.torque;
     }
-    b.JF.noalias() = b.JL.transpose().lazyProduct(b.force);
+    // JL^T force: on the modal columns the force's modal rows.
+    const int nk = bm.modeCount(), rows = 6 + bm.shapeCount(), ng = na - nk;
+    for (int c = 0; c < ng; ++c) {
+      b.JF(c) = b.JL.col(c).template head<6>().dot(b.force.template head<6>());
+      for (int x = 6 + nk; x < rows; ++x) b.JF(c) += b.JL(x, c) * b.force(x);
+    }
+    b.JF.tail(nk) = b.force.segment(6, nk);
+    S* mass = d.massExt.data();
+    const int* index = b.massIndex.data();
+    for (int c = 0; c < na; ++c)
+      for (int r = 0; r <= c; ++r) mass[*index++] += b.MJJ(r, c);
     // deployment_model: thesis_appendage: Eq. (4.6)'s (m'/m) dT/dq_dot per deploying body, with the body's
     // own generalized momenta (J^T M_k J q_dot) and m its deployed mass, so m'/m = l_dot / l.
     const double ownMassRate = thesisAppendageRate(model, k, b);
     for (int c = 0; c < na; ++c) {
-      for (int r = 0; r < na; ++r) d.massExt(cols[r], cols[c]) += b.MJJ(r, c);
       d.momentum.col(cols[c]).noalias() += b.C * b.MJ.col(c).template head<3>();
       d.forceExt(cols[c]) += b.JF(c);
       if (ownMassRate != 0.0 && cols[c] < n)
-        for (int r = 0; r < na; ++r) d.forceExt(cols[c]) -= ownMassRate * b.MJJ(c, r) * d.qdExt(cols[r]);
+        for (int r = 0; r < na; ++r)
+          d.forceExt(cols[c]) -= ownMassRate * b.MJJ(std::min(r, c), std::max(r, c)) * d.qdExt(cols[r]);
     }
     d.potentialElastic += b.elasticEnergy;
   }
@@ -200,9 +214,13 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   d.angularMomentum = d.attitudeMatrix * (d.angularMomentum - d.cm.cross(d.linearMomentum));
   // Kinetic energy relative to the moving centre of mass: subtract the motion
   // of C^f (DESIGN §4.2), i.e. a point mass -M at the centre of mass.
-  for (int c = 0; c < d.massExt.cols(); ++c)  // symmetric: the upper triangle, then its mirror
-    for (int r = 0; r <= c; ++r) d.massExt(r, c) -= d.momentum.col(r).dot(d.momentum.col(c)) / M;
-  d.massExt.template triangularView<Eigen::StrictlyLower>() = d.massExt.transpose();
+  const int nc = static_cast<int>(d.massExt.cols());
+  for (int c = 0; c < nc; ++c) {  // symmetric: the upper triangle, then its mirror
+    const Vector3 mc = d.momentum.col(c) / M;
+    for (int r = 0; r <= c; ++r) d.massExt(r, c) -= d.momentum.col(r).dot(mc);
+  }
+  for (int c = 0; c < nc; ++c)
+    for (int r = c + 1; r < nc; ++r) d.massExt(r, c) = d.massExt(c, r);
   d.forceExt.noalias() += (1.0 / M) * d.momentum.transpose().lazyProduct(d.cmAccel0);
   if (model.environmentActive()) {
     // External loads do virtual work on the motion relative to C^f: Q -= (∂v_cm/∂q_d)^T F.
@@ -235,8 +253,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     }
   }
 
-  d.massQ = d.massExt.topLeftCorner(n, n);
-  if (!d.solver.compute(d.massQ)) return false;
+  if (!d.solver.compute(d.massExt.topLeftCorner(n, n))) return false;
   d.qdd = d.rhs;
   d.solver.solveInPlace(d.qdd);
   d.qddExt.head(n) = d.qdd;

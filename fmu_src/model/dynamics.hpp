@@ -51,7 +51,8 @@ template <class T> struct BodyStateT {
   MatrixX<T> JL;            // (6+nz) x na: local partial velocities (V, Omega, zeta_dot)
   Eigen::Matrix<T, 3, Eigen::Dynamic> jointRotation;  // G Theta_p(a) of the joint, parent frame: 3 x n_p
   MatrixX<T> Mk, MJ;        // body mass matrix (local) and Mk * JL
-  MatrixX<T> MJJ;           // JL^T Mk JL
+  MatrixX<T> MJJ;           // JL^T Mk JL: its upper triangle
+  std::vector<int> massIndex;  // where MJJ's upper triangle (column by column) adds in massExt's upper triangle
   VectorX<T> JF;            // JL^T force
   VectorX<T> force;         // (6+n_k): gravity-gradient force minus velocity-dependent inertia force
   T elasticEnergy = 0;      // Eq. (2.40) of the body
@@ -76,8 +77,7 @@ template <class S> struct DataT {
   Vector prescribedAcc;       // (theta_dd, slew accelerations); time only, in S to multiply massExt
   Vector rhs, qdd, scratchQ, scratchExt;
   Vector configurationRate;   // q_dot of the configuration: the speeds, or (1/2 q ⊗ omega, modal rates)
-  PositiveSolver<S> solver;   // of massQ
-  MatrixX<S> massQ;           // n x n
+  PositiveSolver<S> solver;   // of massExt's n x n block over q
   // Eq. (5.8a): the dynamics reduced to the librational coordinates,
   // M~ q_r_dd + F~ = Q_r, from the states alone (no control torque in F~);
   // formed on request by reducedDynamics().

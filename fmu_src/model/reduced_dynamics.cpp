@@ -10,16 +10,17 @@ template <class S> void reducedDynamics(const Model& model, DataT<S>& d) {
   if (d.reducedValid) return;
   d.reducedValid = true;
   const int n = model.coordinateCount();
+  const auto massQ = d.massExt.topLeftCorner(n, n);
   const Vec3<S> control = d.inputs.generalizedTorque + d.E.transpose() * d.inputs.bodyTorque;
-  d.fltMass = d.massQ.template topLeftCorner<3, 3>();
+  d.fltMass = massQ.template topLeftCorner<3, 3>();
   d.fltForce = control - d.rhs.template head<3>();
   if (n == 3) return;
-  d.solverFlexible.compute(d.massQ.bottomRightCorner(n - 3, n - 3));
-  d.flexibleRhs.template leftCols<3>() = d.massQ.bottomLeftCorner(n - 3, 3);
+  d.solverFlexible.compute(massQ.bottomRightCorner(n - 3, n - 3));
+  d.flexibleRhs.template leftCols<3>() = massQ.bottomLeftCorner(n - 3, 3);
   d.flexibleRhs.col(3) = -d.rhs.tail(n - 3);
   d.solverFlexible.solveInPlace(d.flexibleRhs);
-  d.fltMass.noalias() -= d.massQ.topRightCorner(3, n - 3) * d.flexibleRhs.template leftCols<3>();
-  d.fltForce.noalias() -= d.massQ.topRightCorner(3, n - 3) * d.flexibleRhs.col(3);
+  d.fltMass.noalias() -= massQ.topRightCorner(3, n - 3) * d.flexibleRhs.template leftCols<3>();
+  d.fltForce.noalias() -= massQ.topRightCorner(3, n - 3) * d.flexibleRhs.col(3);
 }
 
 template void reducedDynamics(const Model&, Data&);

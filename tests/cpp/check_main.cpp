@@ -566,12 +566,13 @@ int lagrangianCheck(const Model& model, int samples) {
     slowSpeedEquations(model, euler, t, q, qd, in, Mslow, rhsSlow);
     // Dimensionless comparison: M_ij / sqrt(M_ii M_jj) and rhs_i / sqrt(M_ii).
     const VectorXd scale = Mslow.diagonal().cwiseSqrt().cwiseInverse();
-    const MatrixXd dM = scale.asDiagonal() * (data.massQ - Mslow) * scale.asDiagonal();
+    const MatrixXd massQ = data.massExt.topLeftCorner(n, n);
+    const MatrixXd dM = scale.asDiagonal() * (massQ - Mslow) * scale.asDiagonal();
     const VectorXd rs = scale.asDiagonal() * rhsSlow, rf = scale.asDiagonal() * data.rhs;
     const double massError = dM.cwiseAbs().maxCoeff();
     const double forceError = (rf - rs).cwiseAbs().maxCoeff() / rs.cwiseAbs().maxCoeff();
-    const double asym = (data.massQ - data.massQ.transpose()).cwiseAbs().maxCoeff() / data.massQ.cwiseAbs().maxCoeff();
-    const MatrixXd scaled = scale.asDiagonal() * data.massQ * scale.asDiagonal();
+    const double asym = (massQ - massQ.transpose()).cwiseAbs().maxCoeff() / massQ.cwiseAbs().maxCoeff();
+    const MatrixXd scaled = scale.asDiagonal() * massQ * scale.asDiagonal();
     const double minEig = Eigen::SelfAdjointEigenSolver<MatrixXd>(scaled).eigenvalues().minCoeff();
     std::printf("{\"sample\": %d, \"ok\": %s, \"mass_error\": %.3e, \"force_error\": %.3e, \"asymmetry\": %.3e, "
                 "\"min_scaled_eigenvalue\": %.6e}\n",
