@@ -37,22 +37,23 @@ template <class S> void bodyMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
 template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
   const int nk = bm.modeCount(), rows = 6 + bm.shapeCount();
   const int na = static_cast<int>(b.JL.cols()), ng = na - nk;
+  const bool extra = rows > 6 + nk;  // thermal or deployment rows
   for (int c = 0; c < ng; ++c) {
     auto mj = b.MJ.col(c);
     const Eigen::Matrix<S, 6, 1> rigid = b.JL.col(c).template head<6>();
     mj.template head<6>().noalias() = b.Mk.template topLeftCorner<6, 6>() * rigid;
     for (int i = 6; i < rows; ++i) mj(i) = b.Mk.col(i).template head<6>().dot(rigid);  // Mk is symmetric
-    for (int x = 6 + nk; x < rows; ++x) mj += b.Mk.col(x) * b.JL(x, c);  // thermal and deployment rows
+    if (extra)
+      for (int x = 6 + nk; x < rows; ++x) mj += b.Mk.col(x) * b.JL(x, c);
+    for (int s = 0; s < nk; ++s) b.MJJ(c, ng + s) = mj(6 + s);
     const Eigen::Matrix<S, 6, 1> mjRigid = mj.template head<6>();
-    for (int r = 0; r <= c; ++r) {
-      S v = b.JL.col(r).template head<6>().dot(mjRigid);
-      for (int x = 6 + nk; x < rows; ++x) v += b.JL(x, r) * mj(x);
-      b.MJJ(r, c) = v;
-    }
+    for (int r = 0; r <= c; ++r) b.MJJ(r, c) = b.JL.col(r).template head<6>().dot(mjRigid);
+    if (extra)
+      for (int r = 0; r <= c; ++r)
+        for (int x = 6 + nk; x < rows; ++x) b.MJJ(r, c) += b.JL(x, r) * mj(x);
   }
   for (int s = 0; s < nk; ++s) {
     b.MJ.col(ng + s) = b.Mk.col(6 + s);
-    for (int r = 0; r < ng; ++r) b.MJJ(r, ng + s) = b.MJ(6 + s, r);
     for (int r = 0; r <= s; ++r) b.MJJ(ng + r, ng + s) = b.Mk(6 + r, 6 + s);
   }
 }

@@ -189,24 +189,25 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     }
     // JL^T force: on the modal columns the force's modal rows.
     const int nk = bm.modeCount(), rows = 6 + bm.shapeCount(), ng = na - nk;
-    for (int c = 0; c < ng; ++c) {
-      b.JF(c) = b.JL.col(c).template head<6>().dot(b.force.template head<6>());
-      for (int x = 6 + nk; x < rows; ++x) b.JF(c) += b.JL(x, c) * b.force(x);
-    }
+    for (int c = 0; c < ng; ++c) b.JF(c) = b.JL.col(c).template head<6>().dot(b.force.template head<6>());
+    if (rows > 6 + nk)  // thermal and deployment rows
+      for (int c = 0; c < ng; ++c)
+        for (int x = 6 + nk; x < rows; ++x) b.JF(c) += b.JL(x, c) * b.force(x);
     b.JF.tail(nk) = b.force.segment(6, nk);
-    S* mass = d.massExt.data();
-    const int* index = b.massIndex.data();
-    for (int c = 0; c < na; ++c)
-      for (int r = 0; r <= c; ++r) mass[*index++] += b.MJJ(r, c);
     // deployment_model: thesis_appendage: Eq. (4.6)'s (m'/m) dT/dq_dot per deploying body, with the body's
     // own generalized momenta (J^T M_k J q_dot) and m its deployed mass, so m'/m = l_dot / l.
     const double ownMassRate = thesisAppendageRate(model, k, b);
+    if (ownMassRate != 0.0)
+      for (int c = 0; c < na; ++c)
+        if (cols[c] < n)
+          for (int r = 0; r < na; ++r)
+            b.JF(c) -= ownMassRate * b.MJJ(std::min(r, c), std::max(r, c)) * d.qdExt(cols[r]);
+    S* mass = d.massExt.data();
+    const int* index = b.massIndex.data();
     for (int c = 0; c < na; ++c) {
+      for (int r = 0; r <= c; ++r) mass[*index++] += b.MJJ(r, c);
       d.momentum.col(cols[c]).noalias() += b.C * b.MJ.col(c).template head<3>();
       d.forceExt(cols[c]) += b.JF(c);
-      if (ownMassRate != 0.0 && cols[c] < n)
-        for (int r = 0; r < na; ++r)
-          d.forceExt(cols[c]) -= ownMassRate * b.MJJ(std::min(r, c), std::max(r, c)) * d.qdExt(cols[r]);
     }
     d.potentialElastic += b.elasticEnergy;
   }
@@ -215,12 +216,10 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   // Kinetic energy relative to the moving centre of mass: subtract the motion
   // of C^f (DESIGN §4.2), i.e. a point mass -M at the centre of mass.
   const int nc = static_cast<int>(d.massExt.cols());
-  for (int c = 0; c < nc; ++c) {  // symmetric: the upper triangle, then its mirror
+  for (int c = 0; c < nc; ++c) {  // symmetric: the upper triangle, and its mirror
     const Vector3 mc = d.momentum.col(c) / M;
-    for (int r = 0; r <= c; ++r) d.massExt(r, c) -= d.momentum.col(r).dot(mc);
+    for (int r = 0; r <= c; ++r) d.massExt(c, r) = d.massExt(r, c) -= d.momentum.col(r).dot(mc);
   }
-  for (int c = 0; c < nc; ++c)
-    for (int r = c + 1; r < nc; ++r) d.massExt(r, c) = d.massExt(c, r);
   d.forceExt.noalias() += (1.0 / M) * d.momentum.transpose().lazyProduct(d.cmAccel0);
   if (model.environmentActive()) {
     // External loads do virtual work on the motion relative to C^f: Q -= (∂v_cm/∂q_d)^T F.

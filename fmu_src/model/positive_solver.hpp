@@ -21,21 +21,14 @@ class Cholesky {
   explicit Cholesky(int n) : L_(Eigen::MatrixXd::Zero(n, n)) {}
   template <class A> bool compute(const Eigen::MatrixBase<A>& a) {
     const Eigen::Index n = L_.rows();
+    double* l = L_.data();
     for (Eigen::Index j = 0; j < n; ++j) {
-      double* __restrict lj = L_.col(j).data();
+      double* lj = l + j * n;
       for (Eigen::Index i = j; i < n; ++i) lj[i] = a(i, j);
+      // L(j:n, j) -= L(j:n, k) L(j, k) over k < j, four columns k at a time
       Eigen::Index k = 0;
-      for (; k + 1 < j; k += 2) {  // L(j:n, j) -= L(j:n, k) L(j, k), two columns k at a time
-        const double* __restrict l0 = L_.col(k).data();
-        const double* __restrict l1 = L_.col(k + 1).data();
-        const double a0 = l0[j], a1 = l1[j];
-        for (Eigen::Index i = j; i < n; ++i) lj[i] -= l0[i] * a0 + l1[i] * a1;
-      }
-      if (k < j) {
-        const double* __restrict l0 = L_.col(k).data();
-        const double a0 = l0[j];
-        for (Eigen::Index i = j; i < n; ++i) lj[i] -= l0[i] * a0;
-      }
+      for (; k + 3 < j; k += 4) subtract4(n - j, l + k * n + j, n, lj + j);
+      for (; k < j; ++k) subtract1(n - j, l + k * n + j, lj + j);
       if (lj[j] <= 0.0) return false;
       lj[j] = std::sqrt(lj[j]);
       const double inverse = 1.0 / lj[j];
@@ -47,22 +40,38 @@ class Cholesky {
   template <class X> void solveInPlace(Eigen::MatrixBase<X>& x) const {
     const Eigen::Index n = L_.rows();
     for (Eigen::Index c = 0; c < x.cols(); ++c) {
-      double* __restrict xc = x.col(c).data();
+      double* xc = x.col(c).data();
       for (Eigen::Index j = 0; j < n; ++j) {
-        const double* __restrict lj = L_.col(j).data();
-        const double y = xc[j] /= lj[j];
-        for (Eigen::Index i = j + 1; i < n; ++i) xc[i] -= lj[i] * y;
+        xc[j] /= L_(j, j);
+        axpy(n - j - 1, -xc[j], L_.col(j).data() + j + 1, xc + j + 1);
       }
-      for (Eigen::Index j = n - 1; j >= 0; --j) {
-        const double* __restrict lj = L_.col(j).data();
-        double s = xc[j];
-        for (Eigen::Index i = j + 1; i < n; ++i) s -= lj[i] * xc[i];
-        xc[j] = s / lj[j];
-      }
+      for (Eigen::Index j = n - 1; j >= 0; --j)
+        xc[j] = (xc[j] - dot(n - j - 1, L_.col(j).data() + j + 1, xc + j + 1)) / L_(j, j);
     }
   }
 
  private:
+  // y -= x a(0) for the column x of L whose first element is a(0) (the multiplier), m elements;
+  // subtract4: the same for four consecutive columns (stride apart).
+  static void subtract1(Eigen::Index m, const double* __restrict x, double* __restrict y) {
+    const double a = x[0];
+    for (Eigen::Index i = 0; i < m; ++i) y[i] -= x[i] * a;
+  }
+  static void subtract4(Eigen::Index m, const double* __restrict x, Eigen::Index stride, double* __restrict y) {
+    const double* __restrict x1 = x + stride;
+    const double* __restrict x2 = x1 + stride;
+    const double* __restrict x3 = x2 + stride;
+    const double a0 = x[0], a1 = x1[0], a2 = x2[0], a3 = x3[0];
+    for (Eigen::Index i = 0; i < m; ++i) y[i] -= (x[i] * a0 + x1[i] * a1) + (x2[i] * a2 + x3[i] * a3);
+  }
+  static void axpy(Eigen::Index m, double a, const double* __restrict x, double* __restrict y) {
+    for (Eigen::Index i = 0; i < m; ++i) y[i] += a * x[i];
+  }
+  static double dot(Eigen::Index m, const double* __restrict x, const double* __restrict y) {
+    double s = 0;
+    for (Eigen::Index i = 0; i < m; ++i) s += x[i] * y[i];
+    return s;
+  }
   Eigen::MatrixXd L_;
 };
 
