@@ -149,8 +149,8 @@ void QuasiOpenLoop::compute(double t) {
     throw std::runtime_error("the controller's model failed at t = " + std::to_string(t) + " s");
   // Eq. (5.9b) with v = q_r_dd,d: M_ff q_f_dd = -M_fr q_r_dd,d - F_f.
   rhsFlexible_ = data_.rhs.tail(nf);
-  rhsFlexible_.noalias() -= data_.massQ.bottomLeftCorner(nf, 3) * d.acceleration;
-  massFlexible_.compute(data_.massQ.bottomRightCorner(nf, nf));
+  rhsFlexible_.noalias() -= data_.massExt.block(3, 0, nf, 3) * d.acceleration;
+  massFlexible_.compute(data_.massExt.block(3, 3, nf, nf));
   massFlexible_.solveInPlace(rhsFlexible_);
   for (int i = 0; i < nf; ++i) {
     dx_[i] = x_[nf + i];
