@@ -6,51 +6,107 @@
 // arithmetic. Sized once; solving allocates nothing.
 #pragma once
 #include <Eigen/Dense>
+#include <cmath>
 
 #include "dual.hpp"
 
 namespace orbiflex {
 
-// Cholesky A = L L^T: it fails unless every pivot is positive (a NaN pivot
-// passes; the caller checks that the solution is finite).
-inline bool positiveDefinite(const Eigen::LLT<Eigen::MatrixXd>& llt) { return llt.info() == Eigen::Success; }
+// Cholesky A = L L^T of an n x n matrix (its lower triangle is read), column
+// by column (left-looking, unblocked: these n are small, and each column's
+// update is a contiguous axpy). It fails unless every pivot is positive (a NaN
+// pivot passes; the caller checks that the solution is finite).
+class Cholesky {
+ public:
+  explicit Cholesky(int n) : L_(Eigen::MatrixXd::Zero(n, n)) {}
+  template <class A> bool compute(const Eigen::MatrixBase<A>& a) {
+    const Eigen::Index n = L_.rows();
+    double* l = L_.data();
+    for (Eigen::Index j = 0; j < n; ++j) {
+      double* lj = l + j * n;
+      for (Eigen::Index i = j; i < n; ++i) lj[i] = a(i, j);
+      // L(j:n, j) -= L(j:n, k) L(j, k) over k < j, four columns k at a time
+      Eigen::Index k = 0;
+      for (; k + 3 < j; k += 4) subtract4(n - j, l + k * n + j, n, lj + j);
+      for (; k < j; ++k) subtract1(n - j, l + k * n + j, lj + j);
+      if (lj[j] <= 0.0) return false;
+      lj[j] = std::sqrt(lj[j]);
+      const double inverse = 1.0 / lj[j];
+      for (Eigen::Index i = j + 1; i < n; ++i) lj[i] *= inverse;
+    }
+    return true;
+  }
+  // X := A^-1 X, column by column: L y = x forward, then L^T x = y backward.
+  template <class X> void solveInPlace(Eigen::MatrixBase<X>& x) const {
+    const Eigen::Index n = L_.rows();
+    for (Eigen::Index c = 0; c < x.cols(); ++c) {
+      double* xc = x.col(c).data();
+      for (Eigen::Index j = 0; j < n; ++j) {
+        xc[j] /= L_(j, j);
+        axpy(n - j - 1, -xc[j], L_.col(j).data() + j + 1, xc + j + 1);
+      }
+      for (Eigen::Index j = n - 1; j >= 0; --j)
+        xc[j] = (xc[j] - dot(n - j - 1, L_.col(j).data() + j + 1, xc + j + 1)) / L_(j, j);
+    }
+  }
+
+ private:
+  // y -= x a(0) for the column x of L whose first element is a(0) (the multiplier), m elements;
+  // subtract4: the same for four consecutive columns (stride apart).
+  static void subtract1(Eigen::Index m, const double* __restrict x, double* __restrict y) {
+    const double a = x[0];
+    for (Eigen::Index i = 0; i < m; ++i) y[i] -= x[i] * a;
+  }
+  static void subtract4(Eigen::Index m, const double* __restrict x, Eigen::Index stride, double* __restrict y) {
+    const double* __restrict x1 = x + stride;
+    const double* __restrict x2 = x1 + stride;
+    const double* __restrict x3 = x2 + stride;
+    const double a0 = x[0], a1 = x1[0], a2 = x2[0], a3 = x3[0];
+    for (Eigen::Index i = 0; i < m; ++i) y[i] -= (x[i] * a0 + x1[i] * a1) + (x2[i] * a2 + x3[i] * a3);
+  }
+  static void axpy(Eigen::Index m, double a, const double* __restrict x, double* __restrict y) {
+    for (Eigen::Index i = 0; i < m; ++i) y[i] += a * x[i];
+  }
+  static double dot(Eigen::Index m, const double* __restrict x, const double* __restrict y) {
+    double s = 0;
+    for (Eigen::Index i = 0; i < m; ++i) s += x[i] * y[i];
+    return s;
+  }
+  Eigen::MatrixXd L_;
+};
 
 template <class S> class PositiveSolver;
 
 template <> class PositiveSolver<double> {
  public:
-  PositiveSolver(int n, int) : llt_(n) {}
-  template <class A> bool compute(const Eigen::MatrixBase<A>& a) {
-    llt_.compute(a);
-    return positiveDefinite(llt_);
-  }
-  template <class X> void solveInPlace(Eigen::MatrixBase<X>& x) const { llt_.solveInPlace(x); }
+  PositiveSolver(int n, int) : factor_(n) {}
+  template <class A> bool compute(const Eigen::MatrixBase<A>& a) { return factor_.compute(a); }
+  template <class X> void solveInPlace(Eigen::MatrixBase<X>& x) const { factor_.solveInPlace(x); }
 
  private:
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Cholesky factor_;
 };
 
 // For right-hand sides of `cols` columns.
 template <> class PositiveSolver<Dual<double>> {
  public:
   PositiveSolver(int n, int cols)
-      : llt_(n), dA_(Eigen::MatrixXd::Zero(n, n)), x_(Eigen::MatrixXd::Zero(n, cols)), dx_(x_) {}
+      : factor_(n), dA_(Eigen::MatrixXd::Zero(n, n)), x_(Eigen::MatrixXd::Zero(n, cols)), dx_(x_) {}
   template <class A> bool compute(const Eigen::MatrixBase<A>& a) {
-    llt_.compute(a.unaryExpr([](const Dual<double>& z) { return z.v; }));
     dA_ = a.unaryExpr([](const Dual<double>& z) { return z.d; });
-    return positiveDefinite(llt_);
+    return factor_.compute(a.unaryExpr([](const Dual<double>& z) { return z.v; }));
   }
   template <class X> void solveInPlace(Eigen::MatrixBase<X>& x) {
     x_ = x.unaryExpr([](const Dual<double>& z) { return z.v; });
-    llt_.solveInPlace(x_);
+    factor_.solveInPlace(x_);
     dx_ = x.unaryExpr([](const Dual<double>& z) { return z.d; });
     dx_.noalias() -= dA_ * x_;
-    llt_.solveInPlace(dx_);
+    factor_.solveInPlace(dx_);
     x = x_.binaryExpr(dx_, [](double v, double d) { return Dual<double>(v, d); });
   }
 
  private:
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Cholesky factor_;
   Eigen::MatrixXd dA_, x_, dx_;
 };
 
