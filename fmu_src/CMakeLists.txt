@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(orbiflex CXX)
+project(orbiflex C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -18,9 +18,17 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
-# SUNDIALS CVODE for Co-Simulation, linked statically (Debian's libsundials-dev ships PIC .a files):
-# the FMU needs no SUNDIALS at run time.
-find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode)
+# SUNDIALS CVODE for Co-Simulation, compiled here and linked statically from the C sources an FMU's
+# sources/ ships (build.sh's fetch_sundials_source puts them in build/sundials): the FMU needs no
+# SUNDIALS at run time, and CVODE is optimized as in the source and Windows builds (Debian's
+# static libsundials_cvode.a is compiled without optimization: its dense back-substitution took
+# 24 k instructions per solve on pmc's 30 states, a third of a Co-Simulation run).
+set(SUNDIALS_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/../build/sundials" CACHE PATH
+    "CVODE's sources as laid out in an FMU's sources/ (build.sh: fetch_sundials_source)")
+file(GLOB CVODE_C_FILES "${SUNDIALS_SOURCES}/sundials_src/*.c")
+if(NOT CVODE_C_FILES)
+  message(FATAL_ERROR "no CVODE sources in ${SUNDIALS_SOURCES}/sundials_src: run ./build.sh (it fetches them)")
+endif()
 
 # FMI 2.0 and 3.0 headers as shipped by fmpy (passed in by build.sh).
 set(FMI2_HEADERS "" CACHE PATH "directory holding fmi2Functions.h and fmi3Functions.h")
@@ -44,9 +52,13 @@ target_include_directories(orbiflex_components PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(orbiflex_components PUBLIC orbiflex_model)
 target_compile_options(orbiflex_components PRIVATE -Wall -Wextra)
 
+add_library(orbiflex_cvode STATIC ${CVODE_C_FILES})
+target_include_directories(orbiflex_cvode PUBLIC ${SUNDIALS_SOURCES} PRIVATE ${SUNDIALS_SOURCES}/sundials_src)
+set_target_properties(orbiflex_cvode PROPERTIES C_STANDARD 99 C_VISIBILITY_PRESET hidden)
+
 # The Co-Simulation step driver (cosimulation.hpp) on CVODE.
 add_library(orbiflex_cosimulation STATIC cosimulation.cpp)
-target_link_libraries(orbiflex_cosimulation PUBLIC orbiflex_components PRIVATE SUNDIALS::cvode_static)
+target_link_libraries(orbiflex_cosimulation PUBLIC orbiflex_components PRIVATE orbiflex_cvode)
 target_compile_options(orbiflex_cosimulation PRIVATE -Wall -Wextra)
 
 # One generic shared library for every FMU: it reads resources/spacecraft.json,

@@ -1,12 +1,14 @@
-// orbiflex-cosim-benchmark RESOURCE_DIRECTORY STOP_TIME STEP TOLERANCE: runs the Co-Simulation
-// step driver (cosimulation.hpp) on the component whose resources are there, from 0 to STOP_TIME s
-// in communication steps of STEP s at relative tolerance TOLERANCE, once per CVODE method, and prints
+// orbiflex-cosim-benchmark RESOURCE_DIRECTORY STOP_TIME STEP TOLERANCE [METHOD]: runs the
+// Co-Simulation step driver (cosimulation.hpp) on the component whose resources are there, from 0
+// to STOP_TIME s in communication steps of STEP s at relative tolerance TOLERANCE, once per CVODE
+// method (or only METHOD: adams, bdf or dq, e.g. for a profile of one), and prints
 // internal steps, right-hand sides, Jacobians, wall time and the final pitch, roll and yaw: the data
 // behind the choice of method in cosimulation.hpp.
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../component.hpp"
@@ -14,8 +16,8 @@
 
 int main(int argc, char** argv) {
   using namespace orbiflex;
-  if (argc != 5) {
-    std::cerr << "usage: orbiflex-cosim-benchmark RESOURCE_DIRECTORY STOP_TIME STEP TOLERANCE\n";
+  if (argc != 5 && argc != 6) {
+    std::cerr << "usage: orbiflex-cosim-benchmark RESOURCE_DIRECTORY STOP_TIME STEP TOLERANCE [adams|bdf|dq]\n";
     return 2;
   }
   try {
@@ -23,7 +25,13 @@ int main(int argc, char** argv) {
     if (directory.back() != '/') directory += '/';
     const double stopTime = std::stod(argv[2]), step = std::stod(argv[3]), tolerance = std::stod(argv[4]);
     using Method = CoSimulation::Method;
-    for (Method method : {Method::Adams, Method::Bdf, Method::BdfDifferenceQuotients}) {
+    const std::vector<std::pair<std::string, Method>> methods{
+        {"adams", Method::Adams}, {"bdf", Method::Bdf}, {"dq", Method::BdfDifferenceQuotients}};
+    const std::string only = argc == 6 ? argv[5] : "";
+    if (!only.empty() && only != "adams" && only != "bdf" && only != "dq")
+      throw std::invalid_argument("METHOD must be adams, bdf or dq (got " + only + ")");
+    for (const auto& [name, method] : methods) {
+      if (!only.empty() && name != only) continue;
       const auto component = makeComponent(directory);
       component->setStartTime(0);
       component->exitInitialization();
