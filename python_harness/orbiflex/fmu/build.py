@@ -72,8 +72,8 @@ def model_identifier(cfg: dict, controller: dict | None = None) -> str:
 
 def generation_tool(windows: bool) -> str:
     """The modelDescription's generationTool: orbiflex, and the Co-Simulation solver each binary carries."""
-    return (f"orbiflex; Co-Simulation solver {source_fmu.SOLVER}: the Linux binary links Debian's libsundials-dev, "
-            + ("the Windows binary and " if windows else "") + "sources/ compile its C sources (sources/sundials_src)")
+    return (f"orbiflex; Co-Simulation solver {source_fmu.SOLVER}: the Linux binary"
+            + (", the Windows binary" if windows else "") + " and sources/ compile its C sources (sources/sundials_src)")
 
 
 def build_fmu(config_path: str | os.PathLike | Spacecraft, output: str | os.PathLike | None = None, *,

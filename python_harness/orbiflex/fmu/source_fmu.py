@@ -34,7 +34,7 @@ EIGEN_DIR = Path("/usr/include/eigen3/Eigen")
 NLOHMANN_DIR = Path("/usr/include/nlohmann")
 #: Where the Windows binary is cross-compiled (``orbiflex.dll`` and the digest of the sources it came from).
 WIN64_DIR = REPO / "build" / "win64"
-#: The solver that CVODE builds carry (the Linux binary links Debian's libsundials-dev of the same version).
+#: The solver that CVODE builds carry (the Linux binary compiles the same sources, fmu_src/CMakeLists.txt).
 SOLVER = "SUNDIALS CVODE 6.4.1"
 
 #: Compiler flags of a source build (``{cc}``/``{cxx}`` is the compiler; mingw-w64's for Windows).
