@@ -57,18 +57,21 @@ Instance* instantiated(std::unique_ptr<Instance> instance, const char* function,
 
 const char* Instance::modeName(Mode m) const { return modeNames_[static_cast<std::size_t>(m)]; }
 
-void Instance::requireMode(const std::string& function, std::initializer_list<Mode> allowed) const {
-  if (std::find(allowed.begin(), allowed.end(), mode_) == allowed.end())
-    throw FmiError(function + " is not allowed in " + modeName(mode_));
+void Instance::requireMode(const char* function, std::initializer_list<Mode> allowed, const char* variable) const {
+  if (std::find(allowed.begin(), allowed.end(), mode_) != allowed.end()) return;
+  const std::string what = variable ? std::string(function) + "(" + variable + ")" : std::string(function);
+  throw FmiError(what + " is not allowed in " + modeName(mode_));
 }
 
-CoSimulation& Instance::cosimulation(const std::string& function) const {
-  if (!cosimulation_) throw FmiError(function + " is a Co-Simulation function (the instance is Model Exchange)");
+CoSimulation& Instance::cosimulation(const char* function) const {
+  if (!cosimulation_)
+    throw FmiError(std::string(function) + " is a Co-Simulation function (the instance is Model Exchange)");
   return *cosimulation_;
 }
 
-void Instance::requireModelExchange(const std::string& function) const {
-  if (cosimulation_) throw FmiError(function + " is a Model Exchange function (the instance is Co-Simulation)");
+void Instance::requireModelExchange(const char* function) const {
+  if (cosimulation_)
+    throw FmiError(std::string(function) + " is a Model Exchange function (the instance is Co-Simulation)");
 }
 
 void Instance::configureSolver() {
@@ -136,10 +139,9 @@ void Instance::getValues(const std::uint32_t vr[], std::size_t n, double values[
 // One variable: states before initialization ends, tunable parameters in Instantiated,
 // Initialization, Event and Step Mode, inputs always.
 void Instance::setValue(const char* function, const Variable& v, double value) {
-  const std::string setting = std::string(function) + "(" + v.name + ")";
-  if (v.binding == Binding::State) requireMode(setting, {Mode::Instantiated, Mode::Initialization});
+  if (v.binding == Binding::State) requireMode(function, {Mode::Instantiated, Mode::Initialization}, v.name.c_str());
   else if (v.binding == Binding::Parameter || v.binding == Binding::Solver)
-    requireMode(setting, {Mode::Instantiated, Mode::Initialization, Mode::Event, Mode::Step});
+    requireMode(function, {Mode::Instantiated, Mode::Initialization, Mode::Event, Mode::Step}, v.name.c_str());
   else if (v.binding != Binding::Input) throw FmiError(v.name + " (" + v.causality + ") cannot be set");
   component_->set(v, value);
 }

@@ -56,9 +56,12 @@ class Instance {
                        const char* tokenArgument, bool coSimulation);
   Component& component() const { return *component_; }
 
-  void requireMode(const std::string& function, std::initializer_list<Mode> allowed) const;
-  CoSimulation& cosimulation(const std::string& function) const;
-  void requireModelExchange(const std::string& function) const;
+  // FmiError "<function>[(<variable>)] is not allowed in <mode>" unless the instance is in an
+  // `allowed` mode. These checks run on every call (a right-hand side of Model Exchange is three
+  // of them): they build no string unless they fail.
+  void requireMode(const char* function, std::initializer_list<Mode> allowed, const char* variable = nullptr) const;
+  CoSimulation& cosimulation(const char* function) const;
+  void requireModelExchange(const char* function) const;
 
   // The state machine up to the end of initialization, then the end and the reset.
   void setUpExperiment(const char* function, bool toleranceDefined, double tolerance, double startTime,
