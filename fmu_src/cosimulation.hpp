@@ -49,6 +49,16 @@
 // Method::Adams and Method::Bdf (the exact Jacobian, one Component::directionalDerivative per
 // column, where the component provides them) stay selectable through setMethod.
 //
+// Cost per rhs of a pmc orbit (callgrind, instructions): 123 k in the equations of motion, 0.5 k
+// in rhs() and the Plant around them, 17 k in CVODE itself (dense back-substitution 5.2 k, vector
+// operations 5.5 k, Newton-matrix updates and LU), with CVODE compiled optimized (CMakeLists.txt;
+// it was 61 k). Measured and left at CVODE's defaults (one orbit at rtol 1e-8; insat2 0.1 day):
+// a Newton matrix updated every <= 100 steps instead of 20 (CVodeSetLSetupFrequency) takes 3.5 %
+// fewer rhs on pmc, 5 % on fel, 4 % on sfu, 21 % on insat2, but doubles sfu's final attitude
+// error against rtol 1e-11 (5.8e-9 -> 1.0e-8 rad); a Jacobian only when Newton's iteration fails
+// (1-3 per orbit) saves 0-7 % of the rhs and makes fel's error 20 times larger (6e-10 ->
+// 1.4e-8 rad); a nonlinear convergence coefficient of 0.2 instead of 0.1 saves 3.5 % on pmc.
+//
 // What sets the step: accuracy, not stability (Adams and BDF take the same steps). On pmc the
 // local error estimate (weighted) is largest on the PV arrays' 0.1-Hz plate mode or its rate at
 // the end of every one of the 540 communication steps of an orbit; their amplitude over an orbit
