@@ -72,20 +72,22 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   const Vector3 A0 = Ct * b.A0, al0 = Ct * b.alpha0, W = Ct * b.W;
   const Matrix3 J = b.N.trace() * Matrix3::Identity() - b.N;
   const double m = bm.mass();
-  Matrix3 Nv = Matrix3::Zero();  // ∫ (Phi zeta_d) u^T dm
-  Vector3 Hacc = Vector3::Zero();  // ∫ u x Phi zeta_dd0 dm
+  // One pass over the shape columns: ∫ Phi zeta_d dm, ∫ Phi zeta_dd0 dm, ∫ (Phi zeta_d) u^T dm, ∫ u x Phi zeta_dd0 dm.
+  Vector3 S1v = Vector3::Zero(), S1a = Vector3::Zero(), Hacc = Vector3::Zero();
+  Matrix3 Nv = Matrix3::Zero();
   for (int r = 0; r < nz; ++r) {
-    Nv += b.zetaDot(r) * b.P[r];
-    Hacc += b.zetaAcc0(r) * axial(b.P[r]);
+    const S zd = b.zetaDot(r), za = b.zetaAcc0(r);
+    S1v += zd * I.S1.col(r);
+    S1a += za * I.S1.col(r);
+    Nv += zd * b.P[r];
+    Hacc += za * b.uCrossPhi[r];
   }
-  const Vector3 S1v = I.S1.lazyProduct(b.zetaDot);
   const Vector3 WS = W.cross(b.S);
-  Vector3 F0 = m * A0 + al0.cross(b.S) + W.cross(WS) + 2.0 * W.cross(S1v) + I.S1.lazyProduct(b.zetaAcc0);
+  Vector3 F0 = m * A0 + al0.cross(b.S) + W.cross(WS) + 2.0 * W.cross(S1v) + S1a;
   // Material entering (or leaving) a deploying body at its root changes its
   // velocity by l_d e_x: the momentum flux rho l_d^2 e_x acts at u = 0.
   if (bm.deploying()) F0(0) += bm.lineDensity() * b.lengthRate * b.lengthRate;
   const Vector3 T0 = b.S.cross(A0) + J * al0 + W.cross(J * W) + 2.0 * (Nv.trace() * W - Nv * W) + Hacc;
-  const Matrix3 X = skew(al0) + skew(W) * skew(W);
 
   const Vector3 lk = Ct * l;
   const Matrix3 G = Matrix3::Identity() - 3.0 * lk * lk.transpose();
@@ -93,19 +95,24 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   const double g = -muOverR3;
   b.force.template head<3>() = g * (m * dG + G * b.S) - F0;
   b.force.template segment<3>(3) = g * (b.S.cross(dG) + axial<S>(G * b.N)) - T0;
+  // Modal rows: gravity minus inertia, S1_r . (g dG - A0) + (g G - X) : P_r with X = [alpha0]x + [Omega]x^2.
+  const Vector3 Y = g * dG - A0;
+  const Matrix3 Z = g * G - skew(al0) - skew(W) * skew(W);
   b.elasticEnergy = 0;
   for (int r = 0; r < nz; ++r) {
     // Σ_s zeta_d_s tr([Omega]x Q_sr) = -Omega . Σ_s zeta_d_s axial(Q_sr): three products per mode pair
     Vector3 spin = Vector3::Zero();
-    for (int s = 0; s < nz; ++s) spin += b.zetaDot(s) * axial<double>(I.Q[s * nz + r]);
-    const S coriolis = -W.dot(spin);
-    const S inertial = I.S1.col(r).dot(A0) + X.cwiseProduct(b.P[r]).sum() + 2.0 * coriolis +
-                       I.modalMass.row(r).dot(b.zetaAcc0);
-    const S gravity = g * (I.S1.col(r).dot(dG) + G.cwiseProduct(b.P[r]).sum());
-    const S stiffness = I.K.row(r).dot(b.zeta);
+    S stiffness = 0, modal = 0;
+    for (int s = 0; s < nz; ++s) {
+      spin += b.zetaDot(s) * axial<double>(I.Q[s * nz + r]);
+      stiffness += I.K(r, s) * b.zeta(s);
+      modal += I.modalMass(r, s) * b.zetaAcc0(s);
+    }
+    S damping = 0;
+    if (r < nk)
+      for (int s = 0; s < nk; ++s) damping += I.C(r, s) * b.zetaDot(s);
     b.elasticEnergy += 0.5 * b.zeta(r) * stiffness;  // Eq. (2.40): U_e = zeta^T K zeta / 2
-    const S elastic = stiffness + (r < nk ? S(I.C.row(r).dot(b.zetaDot.head(nk))) : S(0.0));
-    b.force(6 + r) = gravity - elastic - inertial;
+    b.force(6 + r) = I.S1.col(r).dot(Y) + Z.cwiseProduct(b.P[r]).sum() + 2.0 * W.dot(spin) - modal - stiffness - damping;
   }
   return b.C * F0;
 }

@@ -22,6 +22,7 @@ template <class S> DataT<S>::DataT(const Model& model)
     const int np = k == 0 ? 0 : model.body(model.joint(k).parent).shapeCount();
     b.jointRotation = Eigen::Matrix<S, 3, Eigen::Dynamic>::Zero(3, np);
     b.P.assign(nz, Mat3<S>::Zero());
+    b.uCrossPhi.assign(nz, Vec3<S>::Zero());
     b.zeta = b.zetaDot = b.zetaAcc0 = VectorX<S>::Zero(nz);
     b.JL = MatrixX<S>::Zero(6 + nz, na);
     if (nk > 0) b.JL.block(6, model.activePosition(k, model.offset(k)), nk, nk).setIdentity();  // eta_dot_k: its own

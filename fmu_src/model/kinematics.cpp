@@ -24,7 +24,7 @@ template <class S> void thermalAmplitudes(const BodyModel& bm, BodyStateT<S>& b)
     b.zetaAcc0(nk + r) = k * sAcc0(a);
     // partial velocities: row a of [s]x applied to the local angular-velocity rows
     const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;
-    b.JL.row(6 + nk + r) = k * (b.sun(a1) * b.JL.row(3 + a2) - b.sun(a2) * b.JL.row(3 + a1));
+    for (int c = 0; c < b.JL.cols(); ++c) b.JL(6 + nk + r, c) = k * (b.sun(a1) * b.JL(3 + a2, c) - b.sun(a2) * b.JL(3 + a1, c));
   }
 }
 
@@ -86,17 +86,24 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       const BodyStateT<S>& p = d.body[j.parent];
       const int np = model.body(j.parent).shapeCount();
       const int na = static_cast<int>(model.activeColumns(j.parent).size());
+      // The attach point's displacement x - a and the joint's turn th (parent frame) with their rates.
       Vector3 xLocal = j.attach, jointVelLocal = Vector3::Zero(), jointAccLocal = Vector3::Zero();
-      if (np > 0) {
-        xLocal.noalias() += j.attachDisplacement.lazyProduct(p.zeta);
-        jointVelLocal.noalias() = j.attachDisplacement.lazyProduct(p.zetaDot);
-        jointAccLocal.noalias() = j.attachDisplacement.lazyProduct(p.zetaAcc0);
+      Vector3 th = Vector3::Zero(), thd = Vector3::Zero(), thAcc = Vector3::Zero();
+      for (int s = 0; s < np; ++s) {
+        const auto phi = j.attachDisplacement.col(s);
+        xLocal += p.zeta(s) * phi;
+        jointVelLocal += p.zetaDot(s) * phi;
+        jointAccLocal += p.zetaAcc0(s) * phi;
+        if (!j.rotates) continue;
+        const auto theta = j.attachRotation.col(s);
+        th += p.zeta(s) * theta;
+        thd += p.zetaDot(s) * theta;
+        thAcc += p.zetaAcc0(s) * theta;
       }
       const Vector3 x = p.C * xLocal, jointVel = p.C * jointVelLocal;
       Matrix3 R = j.rigidOrientation.cast<S>(), G = Matrix3::Identity();
       Vector3 omegaF = Vector3::Zero(), omegaFBias = Vector3::Zero();  // parent frame
       if (j.rotates) {  // the parent's shapes turn the joint (else th = 0, G = identity)
-        const Vector3 th = j.attachRotation.lazyProduct(p.zeta), thd = j.attachRotation.lazyProduct(p.zetaDot);
         const Matrix3 Rz = rotZ(th(2)), Ry = rotY(th(1)), Rx = rotX(th(0));
         const Matrix3 RzRy = Rz * Ry;
         // Columns of the rate matrix of Rz Ry Rx: omega_F = gx th_x' + gy th_y' + gz th_z' (parent frame).
@@ -104,8 +111,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
         G.col(1) = Rz.col(1);
         omegaF = G * thd;
         const Vector3 wz = G.col(2) * thd(2), wzy = wz + G.col(1) * thd(1);
-        omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0)) +
-                     G * Vector3(j.attachRotation.lazyProduct(p.zetaAcc0));
+        omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0)) + G * thAcc;
         R = RzRy * Rx * R;
       }
       b.V = p.V + p.W.cross(x) + jointVel;
@@ -126,33 +132,40 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       if (j.rotates) b.jointRotation.noalias() = G.lazyProduct(j.attachRotation);
       const Matrix3 Rt = R.transpose();
       for (int c = 0; c < na; ++c) {
-        Vector3 v = p.JL.template block<3, 1>(0, c), w = p.JL.template block<3, 1>(3, c);
+        const S* parent = &p.JL(0, c);  // a column: V, Omega, zeta_dot rows
+        Vector3 v(parent[0], parent[1], parent[2]), w(parent[3], parent[4], parent[5]);
         v += w.cross(xLocal);
-        for (int s = 0; s < np; ++s) {
-          const S z = p.JL(6 + s, c);
-          v += z * j.attachDisplacement.col(s);
-          if (j.rotates) w += z * b.jointRotation.col(s);
-        }
-        b.JL.template block<3, 1>(0, c).noalias() = Rt * v;
-        b.JL.template block<3, 1>(3, c).noalias() = Rt * w;
+        for (int s = 0; s < np; ++s) v += parent[6 + s] * j.attachDisplacement.col(s);
+        if (j.rotates)
+          for (int s = 0; s < np; ++s) w += parent[6 + s] * b.jointRotation.col(s);
+        S* own = &b.JL(0, c);
+        Eigen::Map<Vector3>(own).noalias() = Rt * v;
+        Eigen::Map<Vector3>(own + 3).noalias() = Rt * w;
       }
     }
     b.sun.noalias() = b.C.transpose() * d.sun;
-    b.zeta.head(nk) = q.segment(model.configurationOffset(k), nk);
-    b.zetaDot.head(nk) = qd.segment(model.offset(k), nk);
+    for (int r = 0; r < nk; ++r) {
+      b.zeta(r) = q(model.configurationOffset(k) + r);
+      b.zetaDot(r) = qd(model.offset(k) + r);
+    }
     thermalAmplitudes(bm, b);
     if (bm.deploying()) deploymentRates(model, k, bm, b);
 
     // Deformation-dependent shape integrals, local frame, u = rho + Phi zeta.
     const int nz = bm.shapeCount();
     const ShapeIntegrals& I = integralsOf(bm, b);
-    b.S = I.S0 + I.S1.lazyProduct(b.zeta);
+    // P_r = P0_r + sum_s zeta_s Q_rs, N = N0 + sum_r zeta_r (P0_r^T + P_r), S = S0 + S1 zeta.
+    b.S = I.S0.cast<S>();
     b.N = I.N0.cast<S>();
     for (int r = 0; r < nz; ++r) {
-      b.P[r] = I.P0[r].cast<S>();
-      for (int s = 0; s < nz; ++s) b.P[r] += b.zeta(s) * I.Q[r * nz + s];
+      const S z = b.zeta(r);
+      Matrix3 P = I.P0[r].cast<S>();
+      for (int s = 0; s < nz; ++s) P += b.zeta(s) * I.Q[r * nz + s];
+      b.S += z * I.S1.col(r);
+      b.N += z * (I.P0[r].transpose() + P);
+      b.P[r] = P;
+      b.uCrossPhi[r] = axial(P);
     }
-    for (int r = 0; r < nz; ++r) b.N += b.zeta(r) * (I.P0[r].transpose() + b.P[r]);
   }
 }
 
