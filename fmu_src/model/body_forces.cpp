@@ -89,15 +89,18 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   if (bm.deploying()) F0(0) += bm.lineDensity() * b.lengthRate * b.lengthRate;
   const Vector3 T0 = b.S.cross(A0) + J * al0 + W.cross(J * W) + 2.0 * (Nv.trace() * W - Nv * W) + Hacc;
 
-  const Vector3 lk = Ct * l;
-  const Matrix3 G = Matrix3::Identity() - 3.0 * lk * lk.transpose();
-  const Vector3 dG = G * (Ct * (b.o - cm));
+  // Gravity gradient with G = E - 3 lk lk^T applied by its dyad.
+  const Vector3 lk = Ct * l, d = Ct * (b.o - cm), Nl = b.N.transpose() * lk;
+  const Vector3 dG = d - 3.0 * lk.dot(d) * lk;
   const double g = -muOverR3;
-  b.force.template head<3>() = g * (m * dG + G * b.S) - F0;
-  b.force.template segment<3>(3) = g * (b.S.cross(dG) + axial<S>(G * b.N)) - T0;
-  // Modal rows: gravity minus inertia, S1_r . (g dG - A0) + (g G - X) : P_r with X = [alpha0]x + [Omega]x^2.
+  b.force.template head<3>() = g * (m * dG + b.S - 3.0 * lk.dot(b.S) * lk) - F0;
+  // axial(G N) = axial(N) - 3 (N^T lk) x lk
+  b.force.template segment<3>(3) = g * (b.S.cross(dG) + axial<S>(b.N) - 3.0 * Nl.cross(lk)) - T0;
+  // Modal rows: gravity minus inertia, S1_r . (g dG - A0) + Z : P_r with
+  // Z = g G - [alpha0]x - [Omega]x^2 = (g + Omega.Omega) E - 3 g lk lk^T - Omega Omega^T - [alpha0]x.
   const Vector3 Y = g * dG - A0;
-  const Matrix3 Z = g * G - skew(al0) - skew(W) * skew(W);
+  const Matrix3 Z = (g + W.squaredNorm()) * Matrix3::Identity() - (3.0 * g) * lk * lk.transpose() - W * W.transpose() -
+                    skew(al0);
   b.elasticEnergy = 0;
   for (int r = 0; r < nz; ++r) {
     // Σ_s zeta_d_s tr([Omega]x Q_sr) = -Omega . Σ_s zeta_d_s axial(Q_sr): three products per mode pair

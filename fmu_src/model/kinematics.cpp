@@ -104,15 +104,20 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       Matrix3 R = j.rigidOrientation.cast<S>(), G = Matrix3::Identity();
       Vector3 omegaF = Vector3::Zero(), omegaFBias = Vector3::Zero();  // parent frame
       if (j.rotates) {  // the parent's shapes turn the joint (else th = 0, G = identity)
-        const Matrix3 Rz = rotZ(th(2)), Ry = rotY(th(1)), Rx = rotX(th(0));
-        const Matrix3 RzRy = Rz * Ry;
-        // Columns of the rate matrix of Rz Ry Rx: omega_F = gx th_x' + gy th_y' + gz th_z' (parent frame).
-        G.col(0) = RzRy.col(0);
-        G.col(1) = Rz.col(1);
+        using std::cos;
+        using std::sin;
+        const S cx = cos(th(0)), sx = sin(th(0)), cy = cos(th(1)), sy = sin(th(1)), cz = cos(th(2)), sz = sin(th(2));
+        // Columns of the rate matrix of Rz Ry Rx: omega_F = gx th_x' + gy th_y' + gz th_z' (parent frame),
+        // gx = Rz Ry e_x, gy = Rz e_y, gz = e_z.
+        G << cz * cy, -sz, S(0), sz * cy, cz, S(0), -sy, S(0), S(1);
+        Matrix3 turn;  // Rz(th_z) Ry(th_y) Rx(th_x)
+        turn << cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx,  //
+            sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx,     //
+            -sy, cy * sx, cy * cx;
         omegaF = G * thd;
         const Vector3 wz = G.col(2) * thd(2), wzy = wz + G.col(1) * thd(1);
         omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0)) + G * thAcc;
-        R = RzRy * Rx * R;
+        R = turn * R;
       }
       b.V = p.V + p.W.cross(x) + jointVel;
       b.W = p.W + p.C * omegaF;
@@ -130,17 +135,25 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       b.o = p.o + x;
       // The parent's deformation rates turn the joint at G Theta_p(a) (parent frame).
       if (j.rotates) b.jointRotation.noalias() = G.lazyProduct(j.attachRotation);
+      // Over the parent's general columns its modal rows of JL are zero (its thermal and deployment
+      // rows are not); over its own modal columns its JL is the unit vector of the mode.
+      const int nkp = model.body(j.parent).modeCount(), ngp = na - nkp;
       const Matrix3 Rt = R.transpose();
-      for (int c = 0; c < na; ++c) {
+      for (int c = 0; c < ngp; ++c) {
         const S* parent = &p.JL(0, c);  // a column: V, Omega, zeta_dot rows
         Vector3 v(parent[0], parent[1], parent[2]), w(parent[3], parent[4], parent[5]);
         v += w.cross(xLocal);
-        for (int s = 0; s < np; ++s) v += parent[6 + s] * j.attachDisplacement.col(s);
+        for (int s = nkp; s < np; ++s) v += parent[6 + s] * j.attachDisplacement.col(s);
         if (j.rotates)
-          for (int s = 0; s < np; ++s) w += parent[6 + s] * b.jointRotation.col(s);
+          for (int s = nkp; s < np; ++s) w += parent[6 + s] * b.jointRotation.col(s);
         S* own = &b.JL(0, c);
         Eigen::Map<Vector3>(own).noalias() = Rt * v;
         Eigen::Map<Vector3>(own + 3).noalias() = Rt * w;
+      }
+      for (int r = 0; r < nkp; ++r) {
+        S* own = &b.JL(0, ngp + r);
+        Eigen::Map<Vector3>(own).noalias() = Rt * j.attachDisplacement.col(r);
+        if (j.rotates) Eigen::Map<Vector3>(own + 3).noalias() = Rt * b.jointRotation.col(r);
       }
     }
     b.sun.noalias() = b.C.transpose() * d.sun;
