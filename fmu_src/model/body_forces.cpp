@@ -69,7 +69,7 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   const int nk = bm.modeCount(), nz = bm.shapeCount();
   const ShapeIntegrals& I = integralsOf(bm, b);
   const Matrix3 Ct = b.C.transpose();
-  const Vector3 A0 = Ct * b.A0, al0 = Ct * b.alpha0, W = Ct * b.W;
+  const Vector3 &A0 = b.A0, &al0 = b.alpha0, &W = b.W;
   const Matrix3 J = b.N.trace() * Matrix3::Identity() - b.N;
   const double m = bm.mass();
   // One pass over the shape columns: ∫ Phi zeta_d dm, ∫ Phi zeta_dd0 dm, ∫ (Phi zeta_d) u^T dm, ∫ u x Phi zeta_dd0 dm.

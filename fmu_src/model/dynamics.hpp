@@ -37,8 +37,8 @@ template <class T> struct BodyStateT {
   using Matrix3 = Eigen::Matrix<T, 3, 3>;
   Matrix3 C;                // body frame -> F_c
   Vector3 o;                // frame origin relative to O_c
-  Vector3 V, W;             // inertial velocity of the origin, inertial angular velocity
-  Vector3 A0, alpha0;       // their accelerations with q_dd = theta_dd = 0
+  Vector3 V, W;             // local: inertial velocity of the origin, inertial angular velocity
+  Vector3 A0, alpha0;       // local: their accelerations with q_dd = theta_dd = 0
   Vector3 S;                // local ∫ u dm, u = rho + Phi eta
   Matrix3 N;                // local ∫ u u^T dm
   std::vector<Matrix3> P;   // local ∫ Phi_r u^T dm

@@ -13,9 +13,8 @@ namespace {
 template <class S> void thermalAmplitudes(const BodyModel& bm, BodyStateT<S>& b) {
   const int nk = bm.modeCount();
   if (bm.thermalCount() == 0) return;
-  const Vec3<S> W = b.C.transpose() * b.W, alpha0 = b.C.transpose() * b.alpha0;
-  const Vec3<S> sDot = b.sun.cross(W);
-  const Vec3<S> sAcc0 = sDot.cross(W) + b.sun.cross(alpha0);
+  const Vec3<S> sDot = b.sun.cross(b.W);
+  const Vec3<S> sAcc0 = sDot.cross(b.W) + b.sun.cross(b.alpha0);
   const double k = -1.0 / bm.thermalLength();
   for (int r = 0; r < bm.thermalCount(); ++r) {
     const int a = bm.thermalAxis(r);
@@ -50,9 +49,10 @@ template <class S> void deploymentRates(const Model& model, int k, const BodyMod
 // (Eq. 2.2; with a quaternion E = identity and alpha_d = omega relative to F_s). Child k of p at the attach point a:
 //   o_k = o_p + C_p x,  x = a + Phi_p(a) zeta_p                          (Eq. 2.9)
 //   C_k = C_p R,  R = Rz(th_z) Ry(th_y) Rx(th_x) R_k Rslew(mu),  th = Theta_p(a) zeta_p  (Eqs. 2.30-2.32)
-// with velocities and the velocity-dependent parts of the accelerations. The
-// local partial velocities over the parent's columns (the first of the body's,
-// Model::activeColumns) follow from the parent's local ones (V_p, W_p, Z_p):
+// with the velocities and the velocity-dependent parts of the accelerations in
+// the body's own frame (R^T of the parent's). The local partial velocities
+// over the parent's columns (the first of the body's, Model::activeColumns)
+// follow from the parent's local ones (V_p, W_p, Z_p):
 //   V_k = R^T (V_p + W_p x x + Phi_p(a) Z_p),  W_k = R^T (W_p + G Theta_p(a) Z_p);
 // over its own columns they are constant (set in DataT) but for the thermal
 // and deployment rows.
@@ -100,7 +100,6 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
         thd += p.zetaDot(s) * theta;
         thAcc += p.zetaAcc0(s) * theta;
       }
-      const Vector3 x = p.C * xLocal, jointVel = p.C * jointVelLocal;
       Matrix3 R = j.rigidOrientation.cast<S>(), G = Matrix3::Identity();
       Vector3 omegaF = Vector3::Zero(), omegaFBias = Vector3::Zero();  // parent frame
       if (j.rotates) {  // the parent's shapes turn the joint (else th = 0, G = identity)
@@ -119,26 +118,26 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
         omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0)) + G * thAcc;
         R = turn * R;
       }
-      b.V = p.V + p.W.cross(x) + jointVel;
-      b.W = p.W + p.C * omegaF;
-      b.A0 = p.A0 + p.alpha0.cross(x) + p.W.cross(p.W.cross(x)) + 2.0 * p.W.cross(jointVel) + p.C * jointAccLocal;
-      b.alpha0 = p.alpha0 + p.W.cross(p.C * omegaF) + p.C * omegaFBias;
       const int col = model.slewColumn(k);
-      if (col >= 0) {  // prescribed rotation about the body's own axis (Eq. 2.1's mu)
-        const int axis = model.spacecraft().bodies[k].slew.axis;
-        R = R * rotAxis(axis, d.slewAngle(col - n - 1));
-        const Vector3 e = p.C * R.col(axis);
-        b.alpha0 += b.W.cross(e * d.qdExt(col));
-        b.W += e * d.qdExt(col);
+      if (col >= 0) R = R * rotAxis(model.spacecraft().bodies[k].slew.axis, d.slewAngle(col - n - 1));
+      const Matrix3 Rt = R.transpose();
+      b.V.noalias() = Rt * (p.V + p.W.cross(xLocal) + jointVelLocal);
+      b.W.noalias() = Rt * (p.W + omegaF);
+      b.A0.noalias() = Rt * (p.A0 + p.alpha0.cross(xLocal) + p.W.cross(p.W.cross(xLocal)) + 2.0 * p.W.cross(jointVelLocal) +
+                             jointAccLocal);
+      b.alpha0.noalias() = Rt * (p.alpha0 + p.W.cross(omegaF) + omegaFBias);
+      if (col >= 0) {  // prescribed rotation about the body's own axis (Eq. 2.1's mu) at the slew rate
+        const Vector3 e = Vector3::Unit(model.spacecraft().bodies[k].slew.axis) * d.qdExt(col);
+        b.alpha0 += b.W.cross(e);
+        b.W += e;
       }
       b.C = p.C * R;
-      b.o = p.o + x;
+      b.o = p.o + p.C * xLocal;
       // The parent's deformation rates turn the joint at G Theta_p(a) (parent frame).
       if (j.rotates) b.jointRotation.noalias() = G.lazyProduct(j.attachRotation);
       // Over the parent's general columns its modal rows of JL are zero (its thermal and deployment
       // rows are not); over its own modal columns its JL is the unit vector of the mode.
       const int nkp = model.body(j.parent).modeCount(), ngp = na - nkp;
-      const Matrix3 Rt = R.transpose();
       for (int c = 0; c < ngp; ++c) {
         const S* parent = &p.JL(0, c);  // a column: V, Omega, zeta_dot rows
         Vector3 v(parent[0], parent[1], parent[2]), w(parent[3], parent[4], parent[5]);
