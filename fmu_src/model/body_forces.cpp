@@ -70,7 +70,6 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   const ShapeIntegrals& I = integralsOf(bm, b);
   const Matrix3 Ct = b.C.transpose();
   const Vector3 &A0 = b.A0, &al0 = b.alpha0, &W = b.W;
-  const Matrix3 J = b.N.trace() * Matrix3::Identity() - b.N;
   const double m = bm.mass();
   // One pass over the shape columns: ∫ Phi zeta_d dm, ∫ Phi zeta_dd0 dm, ∫ (Phi zeta_d) u^T dm, ∫ u x Phi zeta_dd0 dm.
   Vector3 S1v = Vector3::Zero(), S1a = Vector3::Zero(), Hacc = Vector3::Zero();
@@ -87,7 +86,9 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   // Material entering (or leaving) a deploying body at its root changes its
   // velocity by l_d e_x: the momentum flux rho l_d^2 e_x acts at u = 0.
   if (bm.deploying()) F0(0) += bm.lineDensity() * b.lengthRate * b.lengthRate;
-  const Vector3 T0 = b.S.cross(A0) + J * al0 + W.cross(J * W) + 2.0 * (Nv.trace() * W - Nv * W) + Hacc;
+  // J = tr(N) E - N (Eq. 2.36): J alpha0 + Omega x J Omega = tr(N) alpha0 - N alpha0 - Omega x N Omega
+  const Vector3 T0 = b.S.cross(A0) + b.N.trace() * al0 - b.N * al0 - W.cross(b.N * W) +
+                     2.0 * (Nv.trace() * W - Nv * W) + Hacc;
 
   // Gravity gradient with G = E - 3 lk lk^T applied by its dyad.
   const Vector3 lk = Ct * l, d = Ct * (b.o - cm), Nl = b.N.transpose() * lk;
