@@ -86,9 +86,8 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   // Material entering (or leaving) a deploying body at its root changes its
   // velocity by l_d e_x: the momentum flux rho l_d^2 e_x acts at u = 0.
   if (bm.deploying()) F0(0) += bm.lineDensity() * b.lengthRate * b.lengthRate;
-  // J = tr(N) E - N (Eq. 2.36): J alpha0 + Omega x J Omega = tr(N) alpha0 - N alpha0 - Omega x N Omega
-  const Vector3 T0 = b.S.cross(A0) + b.N.trace() * al0 - b.N * al0 - W.cross(b.N * W) +
-                     2.0 * (Nv.trace() * W - Nv * W) + Hacc;
+  const Matrix3 J = b.N.trace() * Matrix3::Identity() - b.N;  // Eq. (2.36)
+  const Vector3 T0 = b.S.cross(A0) + J * al0 + W.cross(J * W) + 2.0 * (Nv.trace() * W - Nv * W) + Hacc;
 
   // Gravity gradient with G = E - 3 lk lk^T applied by its dyad.
   const Vector3 lk = Ct * l, d = Ct * (b.o - cm), Nl = b.N.transpose() * lk;

@@ -9,8 +9,9 @@ namespace orbiflex {
 namespace {
 
 // sin and cos of an elastic joint angle. These are small: below 1/32 rad the Taylor
-// series to a^9 and a^8 are exact to below half an ulp (the first terms left out are
-// under 3e-17 relative) at a fifth of the library's cost; larger angles go to the library.
+// series to a^9 and a^8 leave out less than 1e-21 relative and round to within an ulp
+// (1.7e-16 relative at most, the library 1.1e-16) at a fraction of the library's cost;
+// larger angles go to the library.
 void sinCos(double a, double& s, double& c) {
   if (std::abs(a) >= 0.03125) {
     s = std::sin(a);
