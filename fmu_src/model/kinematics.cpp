@@ -1,10 +1,33 @@
 #include "kinematics.hpp"
 
+#include <cmath>
+
 #include "rotation.hpp"
 
 namespace orbiflex {
 
 namespace {
+
+// sin and cos of an elastic joint angle. These are small: below 1/32 rad the Taylor
+// series to a^9 and a^8 leave out less than 1e-21 relative and round to within an ulp
+// (1.7e-16 relative at most, the library 1.1e-16) at a fraction of the library's cost;
+// larger angles go to the library.
+void sinCos(double a, double& s, double& c) {
+  if (std::abs(a) >= 0.03125) {
+    s = std::sin(a);
+    c = std::cos(a);
+    return;
+  }
+  const double a2 = a * a;
+  s = a * (1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0 - a2 * (1.0 / 362880.0)))));
+  c = 1.0 - a2 * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0))));
+}
+void sinCos(const DualNumber& a, DualNumber& s, DualNumber& c) {
+  double sv, cv;
+  sinCos(a.v, sv, cv);
+  s = DualNumber(sv, a.d * cv);
+  c = DualNumber(cv, -a.d * sv);
+}
 
 // Thermal amplitudes c = u_axis / l* = -s_axis / l* of body k (Eqs. 2.17-2.18):
 // the member bows along u = -s, the direction the radiation travels, away from
@@ -13,9 +36,8 @@ namespace {
 template <class S> void thermalAmplitudes(const BodyModel& bm, BodyStateT<S>& b) {
   const int nk = bm.modeCount();
   if (bm.thermalCount() == 0) return;
-  const Vec3<S> W = b.C.transpose() * b.W, alpha0 = b.C.transpose() * b.alpha0;
-  const Vec3<S> sDot = b.sun.cross(W);
-  const Vec3<S> sAcc0 = sDot.cross(W) + b.sun.cross(alpha0);
+  const Vec3<S> sDot = b.sun.cross(b.W);
+  const Vec3<S> sAcc0 = sDot.cross(b.W) + b.sun.cross(b.alpha0);
   const double k = -1.0 / bm.thermalLength();
   for (int r = 0; r < bm.thermalCount(); ++r) {
     const int a = bm.thermalAxis(r);
@@ -24,7 +46,7 @@ template <class S> void thermalAmplitudes(const BodyModel& bm, BodyStateT<S>& b)
     b.zetaAcc0(nk + r) = k * sAcc0(a);
     // partial velocities: row a of [s]x applied to the local angular-velocity rows
     const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;
-    b.JL.row(6 + nk + r) = k * (b.sun(a1) * b.JL.row(3 + a2) - b.sun(a2) * b.JL.row(3 + a1));
+    for (int c = 0; c < b.JL.cols(); ++c) b.JL(6 + nk + r, c) = k * (b.sun(a1) * b.JL(3 + a2, c) - b.sun(a2) * b.JL(3 + a1, c));
   }
 }
 
@@ -50,9 +72,10 @@ template <class S> void deploymentRates(const Model& model, int k, const BodyMod
 // (Eq. 2.2; with a quaternion E = identity and alpha_d = omega relative to F_s). Child k of p at the attach point a:
 //   o_k = o_p + C_p x,  x = a + Phi_p(a) zeta_p                          (Eq. 2.9)
 //   C_k = C_p R,  R = Rz(th_z) Ry(th_y) Rx(th_x) R_k Rslew(mu),  th = Theta_p(a) zeta_p  (Eqs. 2.30-2.32)
-// with velocities and the velocity-dependent parts of the accelerations. The
-// local partial velocities over the parent's columns (the first of the body's,
-// Model::activeColumns) follow from the parent's local ones (V_p, W_p, Z_p):
+// with the velocities and the velocity-dependent parts of the accelerations in
+// the body's own frame (R^T of the parent's). The local partial velocities
+// over the parent's columns (the first of the body's, Model::activeColumns)
+// follow from the parent's local ones (V_p, W_p, Z_p):
 //   V_k = R^T (V_p + W_p x x + Phi_p(a) Z_p),  W_k = R^T (W_p + G Theta_p(a) Z_p);
 // over its own columns they are constant (set in DataT) but for the thermal
 // and deployment rows.
@@ -86,73 +109,99 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       const BodyStateT<S>& p = d.body[j.parent];
       const int np = model.body(j.parent).shapeCount();
       const int na = static_cast<int>(model.activeColumns(j.parent).size());
+      // The attach point's displacement x - a and the joint's turn th (parent frame) with their rates.
       Vector3 xLocal = j.attach, jointVelLocal = Vector3::Zero(), jointAccLocal = Vector3::Zero();
-      if (np > 0) {
-        xLocal.noalias() += j.attachDisplacement.lazyProduct(p.zeta);
-        jointVelLocal.noalias() = j.attachDisplacement.lazyProduct(p.zetaDot);
-        jointAccLocal.noalias() = j.attachDisplacement.lazyProduct(p.zetaAcc0);
+      Vector3 th = Vector3::Zero(), thd = Vector3::Zero(), thAcc = Vector3::Zero();
+      for (int s = 0; s < np; ++s) {
+        const auto phi = j.attachDisplacement.col(s);
+        xLocal += p.zeta(s) * phi;
+        jointVelLocal += p.zetaDot(s) * phi;
+        jointAccLocal += p.zetaAcc0(s) * phi;
+        if (!j.rotates) continue;
+        const auto theta = j.attachRotation.col(s);
+        th += p.zeta(s) * theta;
+        thd += p.zetaDot(s) * theta;
+        thAcc += p.zetaAcc0(s) * theta;
       }
-      const Vector3 x = p.C * xLocal, jointVel = p.C * jointVelLocal;
       Matrix3 R = j.rigidOrientation.cast<S>(), G = Matrix3::Identity();
       Vector3 omegaF = Vector3::Zero(), omegaFBias = Vector3::Zero();  // parent frame
       if (j.rotates) {  // the parent's shapes turn the joint (else th = 0, G = identity)
-        const Vector3 th = j.attachRotation.lazyProduct(p.zeta), thd = j.attachRotation.lazyProduct(p.zetaDot);
-        const Matrix3 Rz = rotZ(th(2)), Ry = rotY(th(1)), Rx = rotX(th(0));
-        const Matrix3 RzRy = Rz * Ry;
-        // Columns of the rate matrix of Rz Ry Rx: omega_F = gx th_x' + gy th_y' + gz th_z' (parent frame).
-        G.col(0) = RzRy.col(0);
-        G.col(1) = Rz.col(1);
+        S cx, sx, cy, sy, cz, sz;
+        sinCos(th(0), sx, cx);
+        sinCos(th(1), sy, cy);
+        sinCos(th(2), sz, cz);
+        // Columns of the rate matrix of Rz Ry Rx: omega_F = gx th_x' + gy th_y' + gz th_z' (parent frame),
+        // gx = Rz Ry e_x, gy = Rz e_y, gz = e_z.
+        G << cz * cy, -sz, S(0), sz * cy, cz, S(0), -sy, S(0), S(1);
+        Matrix3 turn;  // Rz(th_z) Ry(th_y) Rx(th_x)
+        turn << cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx,  //
+            sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx,     //
+            -sy, cy * sx, cy * cx;
         omegaF = G * thd;
         const Vector3 wz = G.col(2) * thd(2), wzy = wz + G.col(1) * thd(1);
-        omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0)) +
-                     G * Vector3(j.attachRotation.lazyProduct(p.zetaAcc0));
-        R = RzRy * Rx * R;
+        omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0)) + G * thAcc;
+        R = turn * R;
       }
-      b.V = p.V + p.W.cross(x) + jointVel;
-      b.W = p.W + p.C * omegaF;
-      b.A0 = p.A0 + p.alpha0.cross(x) + p.W.cross(p.W.cross(x)) + 2.0 * p.W.cross(jointVel) + p.C * jointAccLocal;
-      b.alpha0 = p.alpha0 + p.W.cross(p.C * omegaF) + p.C * omegaFBias;
       const int col = model.slewColumn(k);
-      if (col >= 0) {  // prescribed rotation about the body's own axis (Eq. 2.1's mu)
-        const int axis = model.spacecraft().bodies[k].slew.axis;
-        R = R * rotAxis(axis, d.slewAngle(col - n - 1));
-        const Vector3 e = p.C * R.col(axis);
-        b.alpha0 += b.W.cross(e * d.qdExt(col));
-        b.W += e * d.qdExt(col);
+      if (col >= 0) R = R * rotAxis(model.spacecraft().bodies[k].slew.axis, d.slewAngle(col - n - 1));
+      const Matrix3 Rt = R.transpose();
+      b.V.noalias() = Rt * (p.V + p.W.cross(xLocal) + jointVelLocal);
+      b.W.noalias() = Rt * (p.W + omegaF);
+      b.A0.noalias() = Rt * (p.A0 + p.alpha0.cross(xLocal) + p.W.cross(p.W.cross(xLocal)) + 2.0 * p.W.cross(jointVelLocal) +
+                             jointAccLocal);
+      b.alpha0.noalias() = Rt * (p.alpha0 + p.W.cross(omegaF) + omegaFBias);
+      if (col >= 0) {  // prescribed rotation about the body's own axis (Eq. 2.1's mu) at the slew rate
+        const Vector3 e = Vector3::Unit(model.spacecraft().bodies[k].slew.axis) * d.qdExt(col);
+        b.alpha0 += b.W.cross(e);
+        b.W += e;
       }
       b.C = p.C * R;
-      b.o = p.o + x;
+      b.o = p.o + p.C * xLocal;
       // The parent's deformation rates turn the joint at G Theta_p(a) (parent frame).
       if (j.rotates) b.jointRotation.noalias() = G.lazyProduct(j.attachRotation);
-      const Matrix3 Rt = R.transpose();
-      for (int c = 0; c < na; ++c) {
-        Vector3 v = p.JL.template block<3, 1>(0, c), w = p.JL.template block<3, 1>(3, c);
+      // Over the parent's general columns its modal rows of JL are zero (its thermal and deployment
+      // rows are not); over its own modal columns its JL is the unit vector of the mode.
+      const int nkp = model.body(j.parent).modeCount(), ngp = na - nkp;
+      for (int c = 0; c < ngp; ++c) {
+        const S* parent = &p.JL(0, c);  // a column: V, Omega, zeta_dot rows
+        Vector3 v(parent[0], parent[1], parent[2]), w(parent[3], parent[4], parent[5]);
         v += w.cross(xLocal);
-        for (int s = 0; s < np; ++s) {
-          const S z = p.JL(6 + s, c);
-          v += z * j.attachDisplacement.col(s);
-          if (j.rotates) w += z * b.jointRotation.col(s);
-        }
-        b.JL.template block<3, 1>(0, c).noalias() = Rt * v;
-        b.JL.template block<3, 1>(3, c).noalias() = Rt * w;
+        for (int s = nkp; s < np; ++s) v += parent[6 + s] * j.attachDisplacement.col(s);
+        if (j.rotates)
+          for (int s = nkp; s < np; ++s) w += parent[6 + s] * b.jointRotation.col(s);
+        S* own = &b.JL(0, c);
+        Eigen::Map<Vector3>(own).noalias() = Rt * v;
+        Eigen::Map<Vector3>(own + 3).noalias() = Rt * w;
+      }
+      for (int r = 0; r < nkp; ++r) {
+        S* own = &b.JL(0, ngp + r);
+        Eigen::Map<Vector3>(own).noalias() = Rt * j.attachDisplacement.col(r);
+        if (j.rotates) Eigen::Map<Vector3>(own + 3).noalias() = Rt * b.jointRotation.col(r);
       }
     }
     b.sun.noalias() = b.C.transpose() * d.sun;
-    b.zeta.head(nk) = q.segment(model.configurationOffset(k), nk);
-    b.zetaDot.head(nk) = qd.segment(model.offset(k), nk);
+    for (int r = 0; r < nk; ++r) {
+      b.zeta(r) = q(model.configurationOffset(k) + r);
+      b.zetaDot(r) = qd(model.offset(k) + r);
+    }
     thermalAmplitudes(bm, b);
     if (bm.deploying()) deploymentRates(model, k, bm, b);
 
     // Deformation-dependent shape integrals, local frame, u = rho + Phi zeta.
     const int nz = bm.shapeCount();
     const ShapeIntegrals& I = integralsOf(bm, b);
-    b.S = I.S0 + I.S1.lazyProduct(b.zeta);
+    // P_r = P0_r + sum_s zeta_s Q_rs, N = N0 + sum_r zeta_r (P0_r^T + P_r), S = S0 + S1 zeta.
+    b.S = I.S0.cast<S>();
     b.N = I.N0.cast<S>();
     for (int r = 0; r < nz; ++r) {
-      b.P[r] = I.P0[r].cast<S>();
-      for (int s = 0; s < nz; ++s) b.P[r] += b.zeta(s) * I.Q[r * nz + s];
+      const S z = b.zeta(r);
+      Matrix3 P = I.P0[r].cast<S>();
+      for (int s = 0; s < nz; ++s) P += b.zeta(s) * I.Q[r * nz + s];
+      b.S += z * I.S1.col(r);
+      b.N += z * (I.P0[r].transpose() + P);
+      b.P[r] = P;
+      b.uCrossPhi[r] = axial(P);
     }
-    for (int r = 0; r < nz; ++r) b.N += b.zeta(r) * (I.P0[r].transpose() + b.P[r]);
   }
 }
 
