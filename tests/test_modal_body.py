@@ -367,6 +367,17 @@ def frame_mass_matrix(nodes, elements, line_density, polar, point_mass, point_in
     return M
 
 
+def clamped_orthogonal_shapes(rng, M, modes, nodes):
+    """Random shapes (modes x nodes x 6), node 0 clamped, made orthogonal in M (Gram-Schmidt)."""
+    shapes = rng.normal(size=(modes, nodes, 6))
+    shapes[:, 0] = 0.0
+    flat = shapes.reshape(modes, -1)
+    for r in range(modes):
+        for s in range(r):
+            flat[r] -= (flat[r] @ M @ flat[s]) / (flat[s] @ M @ flat[s]) * flat[s]
+    return flat.reshape(modes, nodes, 6)
+
+
 def random_consistent_model(rng, nodes=8, modes=4):
     """A general 3-D consistent-mass FE model: a random frame (a chain and two braces), random shapes
     made orthogonal in its mass matrix."""
@@ -376,13 +387,7 @@ def random_consistent_model(rng, nodes=8, modes=4):
     M = frame_mass_matrix(positions, elements, rng.uniform(0.2, 1.0, len(elements)),
                           rng.uniform(0.0, 0.05, len(elements)), rng.uniform(0.0, 0.5, nodes),
                           np.einsum("nij,nkj->nik", A, A))
-    shapes = rng.normal(size=(modes, nodes, 6))
-    shapes[:, 0] = 0.0
-    flat = shapes.reshape(modes, -1)
-    for r in range(modes):
-        for s in range(r):
-            flat[r] -= (flat[r] @ M @ flat[s]) / (flat[s] @ M @ flat[s]) * flat[s]
-    return {"nodes": positions, "mass_matrix": M, "shapes": 0.37 * flat.reshape(modes, nodes, 6),
+    return {"nodes": positions, "mass_matrix": M, "shapes": 0.37 * clamped_orthogonal_shapes(rng, M, modes, nodes),
             "frequency": np.sort(rng.uniform(0.05, 2.0, modes))}
 
 
@@ -517,13 +522,7 @@ def test_isotropic_block_mass_matrix_gives_the_exact_integrals(tmp_path):
     for i in range(n):
         for j in range(n):
             M[6 * i:6 * i + 3, 6 * j:6 * j + 3] = Mbar[i, j] * np.eye(3)
-    shapes = rng.normal(size=(k, n, 6))
-    shapes[:, 0] = 0.0
-    flat = shapes.reshape(k, -1)
-    for r in range(k):
-        for s in range(r):
-            flat[r] -= (flat[r] @ M @ flat[s]) / (flat[s] @ M @ flat[s]) * flat[s]
-    shapes = flat.reshape(k, n, 6)
+    shapes = clamped_orthogonal_shapes(rng, M, k, n)
     np.savez(tmp_path / "solid.npz", nodes=nodes, mass_matrix=M, shapes=shapes, frequency=[0.1, 0.2, 0.3])
     got = _integrals_of(tmp_path, {"name": "solid", "kind": "modal", "parent": "hub", "file": "solid.npz"}, "solid")
     from orbiflex.config.modal_file import read_modal_file

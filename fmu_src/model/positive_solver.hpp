@@ -75,6 +75,18 @@ class Cholesky {
   Eigen::MatrixXd L_;
 };
 
+// B := X + dX eps for the dual system (A + dA eps)(X + dX eps) = B, with a solver of A's values
+// (its const solveInPlace) and the workspace x, dx: A X = B, then A dX = dB - dA X.
+template <class Values, class Storage, class B>
+void solveTangent(const Values& values, const Eigen::MatrixXd& dA, Storage& x, Storage& dx, Eigen::MatrixBase<B>& b) {
+  x = b.unaryExpr([](const Dual<double>& z) { return z.v; });
+  values.solveInPlace(x);
+  dx = b.unaryExpr([](const Dual<double>& z) { return z.d; });
+  dx.noalias() -= dA * x;
+  values.solveInPlace(dx);
+  b = x.binaryExpr(dx, [](double v, double d) { return Dual<double>(v, d); });
+}
+
 template <class S> class PositiveSolver;
 
 template <> class PositiveSolver<double> {
@@ -96,14 +108,7 @@ template <> class PositiveSolver<Dual<double>> {
     dA_ = a.unaryExpr([](const Dual<double>& z) { return z.d; });
     return factor_.compute(a.unaryExpr([](const Dual<double>& z) { return z.v; }));
   }
-  template <class X> void solveInPlace(Eigen::MatrixBase<X>& x) {
-    x_ = x.unaryExpr([](const Dual<double>& z) { return z.v; });
-    factor_.solveInPlace(x_);
-    dx_ = x.unaryExpr([](const Dual<double>& z) { return z.d; });
-    dx_.noalias() -= dA_ * x_;
-    factor_.solveInPlace(dx_);
-    x = x_.binaryExpr(dx_, [](double v, double d) { return Dual<double>(v, d); });
-  }
+  template <class X> void solveInPlace(Eigen::MatrixBase<X>& x) { solveTangent(factor_, dA_, x_, dx_, x); }
 
  private:
   Cholesky factor_;

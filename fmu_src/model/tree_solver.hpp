@@ -86,14 +86,7 @@ template <> class TreeSolver<Dual<double>> {
     u_ = u.unaryExpr([](const Dual<double>& z) { return z.v; });
     return values_.compute(mass_, u_, totalMass);
   }
-  template <class X> void solveInPlace(Eigen::MatrixBase<X>& x) {
-    x_ = x.unaryExpr([](const Dual<double>& z) { return z.v; });
-    values_.solveInPlace(x_);
-    dx_ = x.unaryExpr([](const Dual<double>& z) { return z.d; });
-    dx_.noalias() -= dMass_ * x_;
-    values_.solveInPlace(dx_);
-    x = x_.binaryExpr(dx_, [](double v, double d) { return Dual<double>(v, d); });
-  }
+  template <class X> void solveInPlace(Eigen::MatrixBase<X>& x) { solveTangent(values_, dMass_, x_, dx_, x); }
 
  private:
   TreeSolver<double> values_;
