@@ -18,7 +18,7 @@ template <class S> void bodyMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
   b.Mk.template block<3, 3>(3, 0) = skew(b.S);
   b.Mk.template block<3, 3>(3, 3) = J;
   for (int r = 0; r < nz; ++r) {
-    const Vec3<S> h = axial(b.P[r]);  // ∫ u x Phi_r dm
+    const Vec3<S>& h = b.uCrossPhi[r];  // ∫ u x Phi_r dm
     b.Mk.template block<3, 1>(0, 6 + r) = I.S1.col(r).template cast<S>();
     b.Mk.template block<3, 1>(3, 6 + r) = h;
     b.Mk.template block<1, 3>(6 + r, 0) = I.S1.col(r).transpose().template cast<S>();
