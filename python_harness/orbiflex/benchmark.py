@@ -11,7 +11,12 @@
 * the exponent p of cost ~ N^p over a generated hub-and-beams family;
 * one pmc orbit at rtol 1e-8 as Co-Simulation (10-s communication steps, the
   FMU's own CVODE) and through fmpy's Model Exchange + CVode, with the
-  internal steps, right-hand sides and Jacobians of each;
+  internal steps, right-hand sides and Jacobians of each; and what bounds the ME orbit: fmpy's
+  cost per right-hand side with the trivial FMU (the oscillator through the same ME + CVode path
+  over the same span), the floor it sets for pmc's right-hand sides (fmpy's CVode makes a
+  difference-quotient Jacobian, one right-hand side per state, every 51 steps at most, and calls
+  Python for each right-hand side: no FMU changes either), the pmc FMU's own share, and whether
+  the output interval changes the count (fmpy reinitializes CVode after events only);
 * a closed loop of the insat2 plant and its qclc controller FMU sampled every second through
   the Co-Simulation interface against the plant alone stepped the same way (the open loop: free,
   and driven by the torques the loop applied), in CPU seconds of this process (the FMUs run in
@@ -21,9 +26,10 @@
 * the points per minute of a co-design sweep on one and on two Dask workers, with the CPU
   seconds per second each worker got, this process got (the client, the local cluster's
   scheduler and nannies, the FMU build and the report) and every other process of the machine
-  got (the workers' add up to their number only when nothing else wants the cores), and the
-  ratio two workers can reach at most with the run's serial part, the FMU build and the report
-  (``--no-sweep`` skips it).
+  got (the workers' add up to their number only when nothing else wants the cores), the seconds
+  each run spent before its first point started (the FMU build, shipping it) and after its last
+  ended (the results, table and plot), and the ratio two workers can reach at most with that
+  serial part (``--no-sweep`` skips it).
 
 Timings on a shared machine vary: each figure is the median of ``--repeats``
 rounds, and the ratios are taken within each round before the median.
@@ -85,6 +91,22 @@ class MeInstance(PlantFunction):
         return 1e6 * (time.perf_counter() - start) / calls
 
 
+def per_call_microseconds(trivial, plants, *, calls, repeats):
+    """Microseconds per call (:meth:`MeInstance.microseconds_per_call`) of the trivial FMU and of each
+    of ``plants`` (``{name: MeInstance}``), over ``repeats`` rounds of ``calls`` each: the trivial FMU's
+    median and ``{name: (median, median ratio to the trivial FMU)}``, each ratio taken within its round."""
+    reference, rounds, ratios = [], {name: [] for name in plants}, {name: [] for name in plants}
+    for _ in range(repeats):
+        base = trivial.microseconds_per_call(calls)
+        reference.append(base)
+        for name, plant in plants.items():
+            us = plant.microseconds_per_call(calls)
+            rounds[name].append(us)
+            ratios[name].append(us / base)
+    return statistics.median(reference), {name: (statistics.median(rounds[name]), statistics.median(ratios[name]))
+                                          for name in plants}
+
+
 def normalized(config, directory):
     """The normalized spacecraft.json of a configuration (a path or a dict) in directory."""
     if isinstance(config, dict):
@@ -134,17 +156,56 @@ def growth_exponent(points):
     return float(np.polyfit(n, us, 1)[0])
 
 
+def model_exchange_run(fmu_path, *, rtol=1e-8, stop_time=None, output_interval=None, output=None):
+    """``simulate_fmu`` through Model Exchange and fmpy's CVode (its defaults: BDF, a dense
+    difference-quotient Jacobian), in this process.
+
+    Returns ``(result, run)``: fmpy's result and ``{"wall": s, "steps", "rhs", "jacobians",
+    "reinits", "outputs"}``, CVode's own counts (``rhs`` includes the right-hand sides of the
+    difference-quotient Jacobians), the CVodeReInit calls fmpy made (it makes one after each event)
+    and the output points.
+    """
+    from fmpy.sundials import CVodeSolver
+    from fmpy.sundials.libraries import sundials_cvode
+
+    solvers, reinits = [], []
+    original_step, original_reset = CVodeSolver.step, CVodeSolver.reset
+
+    def step(self, t, t_next):  # remember fmpy's CVode instance to read its counters
+        if not solvers or solvers[-1] is not self:
+            solvers.append(self)
+        return original_step(self, t, t_next)
+
+    def reset(self, t):
+        reinits.append(t)
+        return original_reset(self, t)
+
+    CVodeSolver.step, CVodeSolver.reset = step, reset
+    try:
+        start = time.perf_counter()
+        result = simulate_fmu(str(fmu_path), fmi_type="ModelExchange", relative_tolerance=rtol, stop_time=stop_time,
+                              output_interval=output_interval, output=output)
+        wall = time.perf_counter() - start
+    finally:
+        CVodeSolver.step, CVodeSolver.reset = original_step, original_reset
+    counts = {}
+    for name in ("CVodeGetNumSteps", "CVodeGetNumRhsEvals", "CVodeGetNumJacEvals", "CVodeGetNumLinRhsEvals"):
+        value = ctypes.c_long()
+        getattr(sundials_cvode, name)(ctypes.c_void_p(solvers[-1].cvode_mem), ctypes.byref(value))
+        counts[name] = value.value
+    return result, {"wall": wall, "steps": counts["CVodeGetNumSteps"],
+                    "rhs": counts["CVodeGetNumRhsEvals"] + counts["CVodeGetNumLinRhsEvals"],
+                    "jacobians": counts["CVodeGetNumJacEvals"], "reinits": len(reinits), "outputs": len(result)}
+
+
 def cosimulation_against_model_exchange(fmu_path, *, rtol=1e-8, communication_step=10.0):
     """One orbit as CS (the FMU's CVODE, ``communication_step``) and as ME (fmpy's CVode, the
     default output interval), in this process one after the other.
 
     Returns ``{"cs": {...}, "me": {...}}``, each with ``wall`` [s], ``steps``, ``rhs`` and
-    ``jacobians`` (ME: CVode's own counts, its difference-quotient right-hand sides included in
-    ``rhs``), and the largest difference of the final pitch, roll and yaw [rad].
+    ``jacobians`` (ME: those of :func:`model_exchange_run`), and the largest difference of the final
+    pitch, roll and yaw [rad].
     """
-    from fmpy.sundials import CVodeSolver
-    from fmpy.sundials.libraries import sundials_cvode
-
     messages = []
 
     def logger(component, instance, status, category, message):
@@ -157,32 +218,23 @@ def cosimulation_against_model_exchange(fmu_path, *, rtol=1e-8, communication_st
     cs_wall = time.perf_counter() - start
     counters = next(m for m in messages if m.startswith("Co-Simulation counters"))
     cs_steps, cs_rhs, cs_jacobians = (int(w) for w in counters.replace(",", " ").split() if w.isdigit())
-
-    solvers, original_step = [], CVodeSolver.step
-
-    def step(self, t, t_next):  # remember fmpy's CVode instance to read its counters
-        if not solvers or solvers[-1] is not self:
-            solvers.append(self)
-        return original_step(self, t, t_next)
-
-    CVodeSolver.step = step
-    try:
-        start = time.perf_counter()
-        me = simulate_fmu(str(fmu_path), fmi_type="ModelExchange", relative_tolerance=rtol, output=["pitch", "roll", "yaw"])
-        me_wall = time.perf_counter() - start
-    finally:
-        CVodeSolver.step = original_step
-    counts = {}
-    for name in ("CVodeGetNumSteps", "CVodeGetNumRhsEvals", "CVodeGetNumJacEvals", "CVodeGetNumLinRhsEvals"):
-        value = ctypes.c_long()
-        getattr(sundials_cvode, name)(ctypes.c_void_p(solvers[-1].cvode_mem), ctypes.byref(value))
-        counts[name] = value.value
+    me, me_run = model_exchange_run(fmu_path, rtol=rtol, output=["pitch", "roll", "yaw"])
     difference = max(abs(float(cs[a][-1]) - float(me[a][-1])) for a in ("pitch", "roll", "yaw"))
     return {"cs": {"wall": cs_wall, "steps": cs_steps, "rhs": cs_rhs, "jacobians": cs_jacobians},
-            "me": {"wall": me_wall, "steps": counts["CVodeGetNumSteps"],
-                   "rhs": counts["CVodeGetNumRhsEvals"] + counts["CVodeGetNumLinRhsEvals"],
-                   "jacobians": counts["CVodeGetNumJacEvals"]},
-            "final_attitude_difference": difference}
+            "me": me_run, "final_attitude_difference": difference}
+
+
+def fmpy_seconds_per_rhs(trivial_fmu, *, stop_time, rtol=1e-8):
+    """What fmpy's Model Exchange loop and CVode cost per right-hand side when the FMU costs
+    (almost) nothing: the trivial oscillator FMU over ``stop_time`` (a span with as many output
+    points as the run it is compared with), wall seconds over its right-hand sides. Each of them is
+    a Python callback through ctypes (``fmi2SetTime``, ``fmi2SetContinuousStates``,
+    ``fmi2GetDerivatives``), which no FMU can avoid.
+
+    Returns ``(seconds per right-hand side, the run of model_exchange_run)``.
+    """
+    _, run = model_exchange_run(trivial_fmu, rtol=rtol, stop_time=stop_time)
+    return run["wall"] / run["rhs"], run
 
 
 def closed_loop_against_open_loop(config, *, orbits=0.05, sample_time=1.0, rtol=1e-8, directory):
@@ -254,7 +306,8 @@ def _busy_cpu_seconds():
 def sweep_points_per_minute(spec, *, directory, workers=(1, 2)):
     """Points per minute of the sweep ``spec`` on a local Dask cluster of each size in ``workers``, the
     cluster started and its workers' imports done beforehand (a fresh output directory each, so
-    every point is computed), and who had the cores meanwhile.
+    every point is computed and the FMU is built), who had the cores meanwhile, and how long the
+    run spent before its first point started and after its last point ended.
 
     Returns
     -------
@@ -262,7 +315,9 @@ def sweep_points_per_minute(spec, *, directory, workers=(1, 2)):
         ``{workers: {"rate": points per minute, "workers": the CPU seconds of each worker,
         "here": this process's (the client and the local cluster's scheduler and nannies, the FMU
         build and the report), "others": every other process's on the machine, "wall": seconds,
-        and "busy" and "apart" of :func:`_points_phase`}}``.
+        "before" [s]: until the first point started (the FMU build, shipping it to the workers),
+        "after" [s]: from the last point's end (the results, the table and the plot), and "busy" and
+        "apart" of :func:`_points_phase`}}``.
         The CPU seconds per wall second of the workers add up to the number of workers when
         nothing else wants the cores; those of this process and of the others say who else had them.
     """
@@ -279,23 +334,25 @@ def sweep_points_per_minute(spec, *, directory, workers=(1, 2)):
                           silence_logs=logging.CRITICAL) as cluster, Client(cluster) as client:
             client.run(importlib.import_module, "orbiflex.sweep.codesign")
             before, here, busy = client.run(_cpu_seconds), _cpu_seconds(), _busy_cpu_seconds()
-            start = time.perf_counter()
+            start = time.time()   # the task stream's clock (this machine's)
             with get_task_stream(client) as stream:
                 report = run_sweep(spec, out_dir=directory / f"sweep-{n}", scheduler=cluster.scheduler_address,
                                    progress=False)
-            wall = time.perf_counter() - start
+            end = time.time()
             here, busy = _cpu_seconds() - here, _busy_cpu_seconds() - busy
             spent = [seconds - before[worker] for worker, seconds in client.run(_cpu_seconds).items()]
-            runs[n] = {"rate": 60.0 * report.computed / wall, "workers": spent, "here": here,
-                       "others": max(busy - here - sum(spent), 0.0), "wall": wall,
-                       **_points_phase(stream.data, workers=n)}
+            phase = _points_phase(stream.data, workers=n)
+            runs[n] = {"rate": 60.0 * report.computed / (end - start), "workers": spent, "here": here,
+                       "others": max(busy - here - sum(spent), 0.0), "wall": end - start,
+                       "before": phase.pop("first") - start, "after": end - phase.pop("last"), **phase}
     return runs
 
 
 def _points_phase(tasks, *, workers):
-    """From a Dask task stream: ``"busy"``, the share of the points phase (first point started to
-    last ended) the workers spent computing points, and ``"apart"`` [s], how far apart the workers'
-    last points ended (what a dear point left to run alone at the end costs)."""
+    """From a Dask task stream: ``"first"`` and ``"last"``, when the first point started and the last
+    ended (seconds since the epoch), ``"busy"``, the share of that points phase the workers spent
+    computing points, and ``"apart"`` [s], how far apart the workers' last points ended (what a dear
+    point left to run alone at the end costs)."""
     spans = {}
     for task in tasks:
         if str(task["key"]).startswith("_evaluate_shipped"):
@@ -304,18 +361,14 @@ def _points_phase(tasks, *, workers):
     first = min(start for parts in spans.values() for start, _ in parts)
     ends = [max(stop for _, stop in parts) for parts in spans.values()]
     computing = sum(stop - start for parts in spans.values() for start, stop in parts)
-    return {"busy": computing / (workers * (max(ends) - first)), "apart": max(ends) - min(ends)}
+    return {"first": first, "last": max(ends), "busy": computing / (workers * (max(ends) - first)),
+            "apart": max(ends) - min(ends)}
 
 
-def sweep_serial_seconds(spec, *, directory):
-    """Wall seconds of the sweep ``spec`` rerun into ``directory``, where every point is computed:
-    what a run does besides the points (the FMU build, the table and the plot), no worker sharing it."""
-    from .sweep.codesign import run_sweep
-
-    start = time.perf_counter()
-    report = run_sweep(spec, out_dir=directory, serial=True, progress=False)
-    assert report.computed == 0, f"{directory} lacks {report.computed} points"
-    return time.perf_counter() - start
+def amdahl_bound(wall, serial, workers):
+    """The largest speed-up ``workers`` can give a run of ``wall`` seconds of which ``serial`` no
+    worker shares (Amdahl: wall / (serial + (wall - serial) / workers))."""
+    return wall / (serial + (wall - serial) / workers)
 
 
 #: The sweep the benchmark times: INSAT II under the FLT, 4 x 4 points of a few seconds each.
@@ -342,25 +395,17 @@ def main(argv=None):
     configs = [Path(c) for c in args.configs] or sorted((REPO / "configs").glob("*.yaml"))
     tmp = Path(tempfile.mkdtemp(prefix="orbiflex-benchmark-"))
     try:
-        trivial = MeInstance(build_oscillator_fmu(tmp / "oscillator.fmu"))
+        oscillator = build_oscillator_fmu(tmp / "oscillator.fmu")
+        trivial = MeInstance(oscillator)
         plants = [(c.stem, MeInstance(build_fmu(c, tmp / f"{c.stem}.fmu")), normalized(c, tmp)) for c in configs]
-        rounds = {name: [] for name, _, _ in plants}
-        ratios = {name: [] for name, _, _ in plants}
-        reference = []
-        for _ in range(args.repeats):
-            base = trivial.microseconds_per_call(args.calls)
-            reference.append(base)
-            for name, plant, _ in plants:
-                us = plant.microseconds_per_call(args.calls)
-                rounds[name].append(us)
-                ratios[name].append(us / base)
-        base = statistics.median(reference)
+        base, per_call = per_call_microseconds(trivial, {name: plant for name, plant, _ in plants},
+                                               calls=args.calls, repeats=args.repeats)
         print(f"trivial 2-state FMU (oscillator): {base:.2f} us per setContinuousStates + getDerivatives")
         print(f"{'configuration':<20} {'states':>6} {'FMI us/call':>12} {'x trivial':>10} {'core us/eval':>13}")
         for name, plant, spacecraft in plants:
             core = statistics.median(core_microseconds(spacecraft) for _ in range(args.repeats))
-            print(f"{name:<20} {plant.nx:>6} {statistics.median(rounds[name]):>12.2f} "
-                  f"{statistics.median(ratios[name]):>10.2f} {core:>13.2f}", flush=True)
+            us, ratio = per_call[name]
+            print(f"{name:<20} {plant.nx:>6} {us:>12.2f} {ratio:>10.2f} {core:>13.2f}", flush=True)
         for _, plant, _ in plants:
             plant.close()
         trivial.close()
@@ -382,11 +427,33 @@ def main(argv=None):
 
         pmc = REPO / "configs" / "pmc.yaml"
         if pmc.exists() and not args.no_orbit:
-            runs = cosimulation_against_model_exchange(build_fmu(pmc, tmp / "pmc_orbit.fmu"))
+            pmc_fmu = build_fmu(pmc, tmp / "pmc_orbit.fmu")
+            runs = cosimulation_against_model_exchange(pmc_fmu)
             for label, run in (("CS, 10-s steps, the FMU's CVODE", runs["cs"]), ("ME, fmpy's CVode", runs["me"])):
                 print(f"pmc orbit at rtol 1e-8, {label:<33}: {run['wall']:6.2f} s wall, {run['steps']} steps, "
                       f"{run['rhs']} right-hand sides, {run['jacobians']} Jacobians")
             print(f"pmc: final attitude CS - ME: {runs['final_attitude_difference']:.2e} rad")
+            me = runs["me"]
+            span = float(read_model_description(str(pmc_fmu)).defaultExperiment.stopTime)
+            per_rhs, idle = fmpy_seconds_per_rhs(oscillator, stop_time=span)
+            with MeInstance(oscillator) as trivial, MeInstance(pmc_fmu) as plant:
+                trivial_us, pmc_call = per_call_microseconds(trivial, {"pmc": plant}, calls=args.calls,
+                                                             repeats=args.repeats)
+            floor, own = me["rhs"] * per_rhs, 1e-6 * me["rhs"] * (pmc_call["pmc"][0] - trivial_us)
+            rest = me["wall"] - floor - own
+            print(f"  fmpy's own cost per right-hand side (the trivial oscillator FMU through the same ME + CVode, "
+                  f"{span:.0f} s, {idle['outputs']} output points): {idle['rhs']} right-hand sides in "
+                  f"{idle['wall']:.2f} s = {1e6 * per_rhs:.2f} us")
+            print(f"  pmc ME {me['wall']:.2f} s = fmpy's floor {me['rhs']} x {1e6 * per_rhs:.2f} us = {floor:.2f} s "
+                  f"({100 * floor / me['wall']:.0f} %; the target is 1 s)")
+            print(f"{'':<16}+ the pmc FMU beyond the trivial one {me['rhs']} x ({pmc_call['pmc'][0]:.2f} - "
+                  f"{trivial_us:.2f}) us per call = {own:.2f} s ({100 * own / me['wall']:.0f} %)")
+            print(f"{'':<16}+ the rest (CVode's 30-state dense Jacobian factorizations and solves) {rest:.2f} s "
+                  f"({100 * rest / me['wall']:.0f} %)")
+            _, fine = model_exchange_run(pmc_fmu, output_interval=1.0, output=["pitch"])
+            print(f"  output points every {span / (me['outputs'] - 1):g} s / every 1 s: {me['rhs']} / {fine['rhs']} "
+                  f"right-hand sides, CVode reinitialized {me['reinits']} / {fine['reinits']} times (fmpy does "
+                  f"after events only)")
 
         insat2 = REPO / "configs" / "insat2.yaml"
         if insat2.exists() and not args.no_loop:
@@ -401,20 +468,22 @@ def main(argv=None):
             spec = tmp / "sweep.yaml"
             spec.write_text(yaml.safe_dump({"config": str(insat2), **BENCHMARK_SWEEP}), encoding="utf-8")
             runs = sweep_points_per_minute(spec, directory=tmp)
-            serial = sweep_serial_seconds(spec, directory=tmp / "sweep-1")
             points = int(np.prod([len(values) for values in BENCHMARK_SWEEP["grid"].values()]))
             print(f"sweep of {points} insat2 FLT points on a local Dask cluster (started beforehand):")
             for n, run in runs.items():
-                print(f"  {n} worker(s): {run['rate']:.1f} points/min; CPU s per wall s: workers "
+                print(f"  {n} worker(s): {run['rate']:.1f} points/min, {run['wall']:.2f} s: {run['before']:.2f} s "
+                      f"before the first point (FMU build, shipping it), {run['after']:.2f} s after the last one "
+                      f"(results, table, plot); CPU s per wall s: workers "
                       + " + ".join(f"{seconds / run['wall']:.2f}" for seconds in run["workers"])
                       + f", this process (client, scheduler, nannies, build, report) {run['here'] / run['wall']:.2f}, "
                       f"other processes {run['others'] / run['wall']:.2f}; the workers computed points "
                       f"{100 * run['busy']:.0f} % of the points phase"
                       + (f", their last points ended {run['apart']:.2f} s apart" if n > 1 else ""))
             one, two = runs[1], runs[2]
-            print(f"  2 / 1 workers: {two['rate'] / one['rate']:.2f}x; the FMU build and the report, which no "
-                  f"worker shares, take {serial:.2f} s (a rerun with every point kept): with them 2 workers "
-                  f"reach at most {one['wall'] / (serial + (one['wall'] - serial) / 2):.2f}x")
+            serial = one["before"] + one["after"]
+            print(f"  2 / 1 workers: {two['rate'] / one['rate']:.2f}x; with the {serial:.2f} s of the 1-worker run "
+                  f"before its first and after its last point, which no worker shares, 2 workers reach at most "
+                  f"{amdahl_bound(one['wall'], serial, 2):.2f}x")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return 0
