@@ -126,10 +126,34 @@ def test_rerun_computes_only_the_missing_point(serial_run, tmp_path):
         writer = csv.DictWriter(stream, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows[:2] + rows[3:])
+    fmu = directory / "insat2_rigid.fmu"
+    built = fmu.stat().st_ino
     again = run_sweep(spec, out_dir=directory, serial=True, progress=False)
     assert again.computed == 1
     assert (directory / "results.csv").read_text() == report.results.read_text()
     assert run_sweep(spec, out_dir=directory, serial=True, progress=False).computed == 0
+    assert fmu.stat().st_ino == built   # the same content: the FMU is kept, not packaged again
+
+
+def test_a_directory_without_results_gets_the_fmu_of_the_new_configuration(serial_run, tmp_path):
+    """With results.csv gone nothing refuses a changed configuration of the same name: the FMU an
+    earlier run left is replaced (its content differs), and the points run on the new one."""
+    spec, report = serial_run
+    directory = tmp_path / "reused"
+    shutil.copytree(report.directory, directory)
+    (directory / "results.csv").unlink()
+    built = (directory / "insat2_rigid.fmu").stat().st_ino
+    changed = tmp_path / "changed"
+    changed.mkdir()
+    spec = _spec(changed)
+    config = yaml.safe_load((changed / "insat2_rigid.yaml").read_text())
+    config["initial"]["pitch"] = 2.0   # deg
+    (changed / "insat2_rigid.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+    rerun = run_sweep(spec, out_dir=directory, serial=True, progress=False)
+    assert rerun.computed == 4 and (directory / "insat2_rigid.fmu").stat().st_ino != built
+    with PlantFunction(directory / "insat2_rigid.fmu") as plant:
+        assert plant.get(["pitch"])[0] == pytest.approx(math.radians(2.0), rel=1e-15)
+    assert rerun.rows[0]["final error [deg]"] != report.rows[0]["final error [deg]"]
 
 
 def test_a_failed_point_is_kept_with_its_error_and_retried(tmp_path):

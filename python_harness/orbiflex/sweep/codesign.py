@@ -5,7 +5,8 @@ A sweep spec (YAML) names a spacecraft configuration, a controller, a run length
 (:func:`orbiflex.control.closed_loop.simulate_closed_loop`) at every grid point, in parallel with
 Dask, and writes into the output directory::
 
-    OUT/<config>.fmu   the plant FMU, built once from the configuration
+    OUT/<config>.fmu   the plant FMU, built from the configuration; a rerun keeps it while
+                       its content (configuration, core library) is unchanged
     OUT/spec.json      the part of the spec the results depend on (what a rerun must match)
     OUT/results.csv    one row per point: parameters (SI), metrics, status, error, spec_hash
     OUT/table.md       the same as a Markdown table
@@ -623,7 +624,7 @@ def run_sweep(spec_path, *, out_dir=None, workers=None, scheduler=None, serial=F
     directory = Path(out_dir) if out_dir is not None else Path("out") / "sweeps" / spec.path.stem
     directory.mkdir(parents=True, exist_ok=True)
     kept = _read_results(directory / RESULTS, spec)
-    fmu = build_fmu(spec.config, directory / f"{spec.config.stem}.fmu")
+    fmu = build_fmu(spec.config, directory / f"{spec.config.stem}.fmu", reuse=True)
     model_description = load_model_description(fmu)
     spec = load_sweep_spec(spec_path, model_description=model_description)
     plan = _plan(spec, model_description)
