@@ -13,10 +13,11 @@
   FMU's own CVODE) and through fmpy's Model Exchange + CVode, with the
   internal steps, right-hand sides and Jacobians of each; and what bounds the ME orbit: fmpy's
   cost per right-hand side with the trivial FMU (the oscillator through the same ME + CVode path
-  over the same span), the floor it sets for pmc's right-hand sides (fmpy's CVode makes a
-  difference-quotient Jacobian, one right-hand side per state, every 51 steps at most, and calls
-  Python for each right-hand side: no FMU changes either), the pmc FMU's own share, and whether
-  the output interval changes the count (fmpy reinitializes CVode after events only);
+  over the same span), the floor it sets for pmc's right-hand sides (fmpy's CVode rebuilds a
+  difference-quotient Jacobian, one right-hand side per state, once the last one is 51 steps old,
+  CVODE's default, and calls Python for each right-hand side: no FMU changes either), the pmc
+  FMU's own share, and whether the output interval changes the count (fmpy reinitializes CVode
+  after events only);
 * a closed loop of the insat2 plant and its qclc controller FMU sampled every second through
   the Co-Simulation interface against the plant alone stepped the same way (the open loop: free,
   and driven by the torques the loop applied), in CPU seconds of this process (the FMUs run in
@@ -471,14 +472,14 @@ def main(argv=None):
             points = int(np.prod([len(values) for values in BENCHMARK_SWEEP["grid"].values()]))
             print(f"sweep of {points} insat2 FLT points on a local Dask cluster (started beforehand):")
             for n, run in runs.items():
-                print(f"  {n} worker(s): {run['rate']:.1f} points/min, {run['wall']:.2f} s: {run['before']:.2f} s "
+                print(f"  {n} worker(s): {run['rate']:.1f} points/min ({run['wall']:.2f} s): {run['before']:.2f} s "
                       f"before the first point (FMU build, shipping it), {run['after']:.2f} s after the last one "
-                      f"(results, table, plot); CPU s per wall s: workers "
+                      f"(results, table, plot); the workers computed points {100 * run['busy']:.0f} % of the points "
+                      f"phase" + (f", their last points ended {run['apart']:.2f} s apart" if n > 1 else ""))
+                print(f"{'':<16}CPU s per wall s: workers "
                       + " + ".join(f"{seconds / run['wall']:.2f}" for seconds in run["workers"])
                       + f", this process (client, scheduler, nannies, build, report) {run['here'] / run['wall']:.2f}, "
-                      f"other processes {run['others'] / run['wall']:.2f}; the workers computed points "
-                      f"{100 * run['busy']:.0f} % of the points phase"
-                      + (f", their last points ended {run['apart']:.2f} s apart" if n > 1 else ""))
+                      f"other processes {run['others'] / run['wall']:.2f}")
             one, two = runs[1], runs[2]
             serial = one["before"] + one["after"]
             print(f"  2 / 1 workers: {two['rate'] / one['rate']:.2f}x; with the {serial:.2f} s of the 1-worker run "
