@@ -436,21 +436,29 @@ def main(argv=None):
             print(f"pmc: final attitude CS - ME: {runs['final_attitude_difference']:.2e} rad")
             me = runs["me"]
             span = float(read_model_description(str(pmc_fmu)).defaultExperiment.stopTime)
-            per_rhs, idle = fmpy_seconds_per_rhs(oscillator, stop_time=span)
             with MeInstance(oscillator) as trivial, MeInstance(pmc_fmu) as plant:
                 trivial_us, pmc_call = per_call_microseconds(trivial, {"pmc": plant}, calls=args.calls,
                                                              repeats=args.repeats)
-            floor, own = me["rhs"] * per_rhs, 1e-6 * me["rhs"] * (pmc_call["pmc"][0] - trivial_us)
-            rest = me["wall"] - floor - own
+            own_us = pmc_call["pmc"][0] - trivial_us
+            walls, per_rhs, floor_shares, own_shares = [], [], [], []
+            for _ in range(args.repeats):   # the pmc orbit and the oscillator's, one after the other
+                _, orbit = model_exchange_run(pmc_fmu, output=["pitch"])
+                seconds, idle = fmpy_seconds_per_rhs(oscillator, stop_time=span)
+                walls.append(orbit["wall"])
+                per_rhs.append(seconds)
+                floor_shares.append(orbit["rhs"] * seconds / orbit["wall"])
+                own_shares.append(1e-6 * orbit["rhs"] * own_us / orbit["wall"])
+            wall, seconds = statistics.median(walls), statistics.median(per_rhs)
+            floor_share, own_share = statistics.median(floor_shares), statistics.median(own_shares)
             print(f"  fmpy's own cost per right-hand side (the trivial oscillator FMU through the same ME + CVode, "
-                  f"{span:.0f} s, {idle['outputs']} output points): {idle['rhs']} right-hand sides in "
-                  f"{idle['wall']:.2f} s = {1e6 * per_rhs:.2f} us")
-            print(f"  pmc ME {me['wall']:.2f} s = fmpy's floor {me['rhs']} x {1e6 * per_rhs:.2f} us = {floor:.2f} s "
-                  f"({100 * floor / me['wall']:.0f} %; the target is 1 s)")
+                  f"{span:.0f} s, {idle['outputs']} output points: {idle['rhs']} right-hand sides): "
+                  f"{1e6 * seconds:.2f} us")
+            print(f"  pmc ME {wall:.2f} s = fmpy's floor {me['rhs']} x {1e6 * seconds:.2f} us = "
+                  f"{me['rhs'] * seconds:.2f} s ({100 * floor_share:.0f} %; the target is 1 s)")
             print(f"{'':<16}+ the pmc FMU beyond the trivial one {me['rhs']} x ({pmc_call['pmc'][0]:.2f} - "
-                  f"{trivial_us:.2f}) us per call = {own:.2f} s ({100 * own / me['wall']:.0f} %)")
-            print(f"{'':<16}+ the rest (CVode's 30-state dense Jacobian factorizations and solves) {rest:.2f} s "
-                  f"({100 * rest / me['wall']:.0f} %)")
+                  f"{trivial_us:.2f}) us per call = {1e-6 * me['rhs'] * own_us:.2f} s ({100 * own_share:.0f} %)")
+            print(f"{'':<16}+ the rest (CVode's 30-state dense Jacobian factorizations and solves, the load): "
+                  f"{100 * (1 - floor_share - own_share):.0f} %   [medians of {args.repeats} rounds]")
             _, fine = model_exchange_run(pmc_fmu, output_interval=1.0, output=["pitch"])
             print(f"  output points every {span / (me['outputs'] - 1):g} s / every 1 s: {me['rhs']} / {fine['rhs']} "
                   f"right-hand sides, CVode reinitialized {me['reinits']} / {fine['reinits']} times (fmpy does "
