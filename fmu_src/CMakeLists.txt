@@ -57,7 +57,7 @@ target_include_directories(orbiflex_cvode PUBLIC ${SUNDIALS_SOURCES} PRIVATE ${S
 set_target_properties(orbiflex_cvode PROPERTIES C_STANDARD 99 C_VISIBILITY_PRESET hidden)
 
 # The Co-Simulation step driver (cosimulation.hpp) on CVODE.
-add_library(orbiflex_cosimulation STATIC cosimulation.cpp)
+add_library(orbiflex_cosimulation STATIC cosimulation.cpp nordsieck_jump.cpp)
 target_link_libraries(orbiflex_cosimulation PUBLIC orbiflex_components PRIVATE orbiflex_cvode)
 target_compile_options(orbiflex_cosimulation PRIVATE -Wall -Wextra)
 

@@ -1,5 +1,7 @@
 #include "cosimulation.hpp"
 
+#include "nordsieck_jump.hpp"
+
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_config.h>
@@ -45,6 +47,8 @@ struct CoSimulation::Solver {
     if (n > 0) {
       y = N_VNew_Serial(n, context);
       absoluteTolerance = N_VNew_Serial(n, context);
+      rateBefore = N_VNew_Serial(n, context);
+      rateAfter = N_VNew_Serial(n, context);
       jacobianKept.resize(static_cast<std::size_t>(n) * n);
     }
   }
@@ -52,6 +56,8 @@ struct CoSimulation::Solver {
     free();
     if (y) N_VDestroy(y);
     if (absoluteTolerance) N_VDestroy(absoluteTolerance);
+    if (rateBefore) N_VDestroy(rateBefore);
+    if (rateAfter) N_VDestroy(rateAfter);
     SUNContext_Free(&context);
   }
   void free() {
@@ -210,6 +216,7 @@ struct CoSimulation::Solver {
 
   SUNContext context = nullptr;
   N_Vector y = nullptr, absoluteTolerance = nullptr;
+  N_Vector rateBefore = nullptr, rateAfter = nullptr;  // f(t, y, u-) and f(t, y, u+) at an input jump
   std::vector<double> jacobianKept;  // column-major, the last difference-quotient Jacobian
   bool jacobianValid = false, reuseJacobian = false;
   void* memory = nullptr;
@@ -265,6 +272,25 @@ void CoSimulation::restart(bool inputsOnly) {
   s.start(time(), inputsOnly);
 }
 
+// At an input change and nothing else: CVODE's history corrected for the jump of the right-hand
+// side, f(t, y, u+) - f(t, y, u-) (nordsieck_jump.hpp), so that it goes on at its order and step.
+bool CoSimulation::continueThroughInputJump() {
+  Solver& s = *solver_;
+  if (s.n == 0 || !s.memory) return false;
+  const double t = time();
+  std::vector<double> after(s.inputs.size());
+  for (std::size_t i = 0; i < s.inputs.size(); ++i) after[i] = component_.get(*s.inputs[i]);
+  if (Solver::rhs(t, s.y, s.rateAfter, &s) != 0) return false;
+  for (std::size_t i = 0; i < s.inputs.size(); ++i) component_.set(*s.inputs[i], s.heldInputs[i]);
+  const int flag = Solver::rhs(t, s.y, s.rateBefore, &s);
+  for (std::size_t i = 0; i < s.inputs.size(); ++i) component_.set(*s.inputs[i], after[i]);
+  if (flag != 0) return false;
+  N_VLinearSum(1.0, s.rateAfter, -1.0, s.rateBefore, s.rateAfter);
+  if (!correctHistoryForJump(s.memory, t, s.rateAfter)) return false;
+  s.heldInputs = after;
+  return true;
+}
+
 // One CVODE run from the current time to `target` (<= the next event), stopping exactly there.
 void CoSimulation::integrateTo(double target) {
   Solver& s = *solver_;
@@ -294,7 +320,7 @@ void CoSimulation::doStep(double step) {
     bool inputChanged = false;
     for (std::size_t i = 0; i < s.inputs.size() && !inputChanged; ++i)
       inputChanged = component_.get(*s.inputs[i]) != s.heldInputs[i];
-    if (s.restartNeeded || inputChanged) restart(!s.restartNeeded);
+    if (s.restartNeeded || (inputChanged && !continueThroughInputJump())) restart(!s.restartNeeded);
     const double end = time() + step;
     for (double t = time(); end - t > sameInstant(end); t = time()) {
       const bool eventFirst = s.nextEvent < end - sameInstant(end);

@@ -3,8 +3,10 @@
 // the FMI 2 and FMI 3 Co-Simulation entry points alike. No FMI type here.
 //
 // - Inputs are held constant over a step (the component keeps the values the
-//   master set); a change of an input value restarts the solver, since the
-//   right-hand side jumps there.
+//   master set). At a change of an input value the right-hand side jumps: with BDF the solver
+//   goes on at its order and step, its history corrected for the jump of the rate
+//   (nordsieck_jump.hpp: two right-hand sides); otherwise (Adams, before CVODE's first step) it
+//   restarts.
 // - Time events (Component::newDiscreteStates' nextEventTime: the constant-rate
 //   deployments' start and stop) are met exactly inside a step: the solver stops
 //   at the event (CVODE's stop time), the component applies it, the solver
@@ -13,7 +15,7 @@
 //   right limit.
 // - Between steps CVODE keeps its history (order, step size) unless something
 //   changed from outside: invalidate() (an FMU state restored, a parameter set,
-//   a reset), an input changed, or an event. A restart reinitializes the CVODE instance
+//   a reset), an input changed where the history cannot be corrected, or an event. A restart reinitializes the CVODE instance
 //   (no allocation) unless the method or the tolerances changed. The solver's own state is not part
 //   of an FMU state: a restored snapshot restarts the solver. So that a
 //   continuation from a snapshot is the same to the last bit as the one that
@@ -25,9 +27,22 @@
 // Method, chosen by measurement (orbiflex-cosim-benchmark, tools/cosim_benchmark.cpp): BDF with
 // Newton iteration on a dense Jacobian from forward differences (increments from the nominal
 // values, cosimulation.cpp), a new Jacobian at most every 1000 steps (CVODE's default: 51; it
-// also takes a new one whenever Newton's iteration fails to converge), kept over a restart for an
-// input change (a sampled loop: insat2 + qclc every second, 0.05 orbit: 110 k rhs, 161 k with
-// CVODE's restart as it was; the plant alone 51 k). Internal steps and right-hand sides (rhs,
+// also takes a new one whenever Newton's iteration fails to converge), kept over a restart.
+// A sampled loop, insat2 + qclc every second, 0.05 orbit (4308 s, rtol 1e-8; the error: the plant
+// driven by the loop's torques against the restart's run at rtol 1e-12, final pitch, roll, yaw):
+//                                                       rhs      steps    error
+//   the plant alone, free                               48.6 k   42.0 k
+//   restart at each input change, Jacobian kept        109.6 k   74.4 k   5.2e-10 rad
+//   history corrected, z_1 only (nordsieck_jump.hpp)    77.9 k   56.6 k   2.0e-10 rad
+//   ... and z_2..z_q by h^j/j! J^(j-1) Delta f          56.2 k   41.2 k   3.7e-7 rad
+//   ... z_2 only                                        61.2 k   46.1 k   9.9e-9 rad
+//   ... and the order cut to 2 (to 3)                   94.7 k   64.9 k   1.1e-9 rad (88.3 k, 2.4e-9)
+//   restart, CVODE's Jacobian as it was                161 k
+// (python3 -m orbiflex.benchmark prints the first three rows' figures.) A square wave of the three
+// torques, 1-s steps, 300 s, flipping sign every step, as restart / z_1 corrected (rhs; error
+// against rtol 1e-12): fel 23.2 k / 19.9 k, 2.3e-11 / 3.9e-11 rad (at 100 times the torque: 26.1 k /
+// 28.2 k); pmc 13.0 k / 11.0 k, 1.0e-11 / 4.5e-11 (15.2 k / 17.9 k); sfu 22.0 k / 22.4 k, 1.7e-8 /
+// 2.2e-9; insat2 18.6 k / 19.7 k, 5.5e-10 / 6.2e-10. Internal steps and right-hand sides (rhs,
 // difference quotients included) for one orbit in 10-s communication steps (insat2: one day in
 // 60-s steps; the last column: 0.1 day; before the new increments, CVODE's difference quotients):
 //                   Adams (functional)     BDF, exact Jacobian            BDF, difference quotients
@@ -118,6 +133,7 @@ class CoSimulation {
  private:
   struct Solver;  // the SUNDIALS objects
   void restart(bool inputsOnly);  // inputsOnly: nothing but an input changed since the last step
+  bool continueThroughInputJump();  // false: the solver must restart
   void integrateTo(double target);
   Component& component_;
   std::unique_ptr<Solver> solver_;

@@ -397,3 +397,29 @@ def test_a_pmc_orbit_at_the_default_tolerance_matches_the_tight_reference(fmus):
     assert np.array_equal(cs["time"], me["time"]) and cs["time"][-1] == 5400.0
     assert max(np.abs(cs[a] - me[a]).max() for a in attitude) < LIMIT
     assert np.abs(me["roll"]).max() > 0.1   # the orbit moves the attitude well beyond the bound
+
+
+@pytest.mark.parametrize("name", list(SPANS))
+def test_torques_that_jump_at_every_communication_point_keep_the_accuracy_of_the_tolerance(fmus, name):
+    """A zero-order hold of torques that change sign at every 1-s communication point for 300 s (the
+    solver's history carried through each jump, cosimulation.hpp): the attitude at rtol 1e-8 stays
+    within 1e-8 rad (the tolerance, on angles of order 1 rad) of the same run at rtol 1e-12 at every
+    communication point. Keeping CVODE's history uncorrected across the jumps (insat2 + qclc every
+    second) drifted 6.8e-6 rad off, and correcting its higher derivatives too 3.7e-7 rad."""
+    torques, attitude = ["Q_pitch", "Q_roll", "Q_yaw"], ["pitch", "roll", "yaw"]
+    runs = []
+    for tolerance in (1e-8, 1e-12):
+        slave = Slave(fmus[name], tolerance=tolerance)
+        try:
+            history = []
+            for k in range(300):
+                sign = 1.0 if k % 2 else -1.0
+                slave.set(dict(zip(torques, 1e-2 * sign * (1 + 0.1 * math.sin(k)) * np.array([1.0, -0.5, 0.3]))))
+                slave.step(1.0)
+                history.append(slave.get(attitude))
+            runs.append(np.array(history))
+        finally:
+            slave.close()
+    moved = np.abs(runs[1] - runs[1][0]).max()
+    assert moved > 1e-5   # the torques move the attitude well beyond the bound
+    assert np.abs(runs[0] - runs[1]).max() < 1e-8
