@@ -47,8 +47,7 @@ struct CoSimulation::Solver {
     if (n > 0) {
       y = N_VNew_Serial(n, context);
       absoluteTolerance = N_VNew_Serial(n, context);
-      rateBefore = N_VNew_Serial(n, context);
-      rateAfter = N_VNew_Serial(n, context);
+      rate = N_VNew_Serial(n, context);
       jacobianKept.resize(static_cast<std::size_t>(n) * n);
     }
   }
@@ -56,8 +55,7 @@ struct CoSimulation::Solver {
     free();
     if (y) N_VDestroy(y);
     if (absoluteTolerance) N_VDestroy(absoluteTolerance);
-    if (rateBefore) N_VDestroy(rateBefore);
-    if (rateAfter) N_VDestroy(rateAfter);
+    if (rate) N_VDestroy(rate);
     SUNContext_Free(&context);
   }
   void free() {
@@ -216,7 +214,7 @@ struct CoSimulation::Solver {
 
   SUNContext context = nullptr;
   N_Vector y = nullptr, absoluteTolerance = nullptr;
-  N_Vector rateBefore = nullptr, rateAfter = nullptr;  // f(t, y, u-) and f(t, y, u+) at an input jump
+  N_Vector rate = nullptr;  // f(t, y, u+) at an input jump
   std::vector<double> jacobianKept;  // column-major, the last difference-quotient Jacobian
   bool jacobianValid = false, reuseJacobian = false;
   void* memory = nullptr;
@@ -272,22 +270,14 @@ void CoSimulation::restart(bool inputsOnly) {
   s.start(time(), inputsOnly);
 }
 
-// At an input change and nothing else: CVODE's history corrected for the jump of the right-hand
-// side, f(t, y, u+) - f(t, y, u-) (nordsieck_jump.hpp), so that it goes on at its order and step.
+// At an input change and nothing else: CVODE's history given the rate after the jump, f(t, y, u+)
+// (nordsieck_jump.hpp), so that it goes on at its order and step.
 bool CoSimulation::continueThroughInputJump() {
   Solver& s = *solver_;
   if (s.n == 0 || !s.memory) return false;
   const double t = time();
-  std::vector<double> after(s.inputs.size());
-  for (std::size_t i = 0; i < s.inputs.size(); ++i) after[i] = component_.get(*s.inputs[i]);
-  if (Solver::rhs(t, s.y, s.rateAfter, &s) != 0) return false;
-  for (std::size_t i = 0; i < s.inputs.size(); ++i) component_.set(*s.inputs[i], s.heldInputs[i]);
-  const int flag = Solver::rhs(t, s.y, s.rateBefore, &s);
-  for (std::size_t i = 0; i < s.inputs.size(); ++i) component_.set(*s.inputs[i], after[i]);
-  if (flag != 0) return false;
-  N_VLinearSum(1.0, s.rateAfter, -1.0, s.rateBefore, s.rateAfter);
-  if (!correctHistoryForJump(s.memory, t, s.rateAfter)) return false;
-  s.heldInputs = after;
+  if (Solver::rhs(t, s.y, s.rate, &s) != 0 || !continueWithRate(s.memory, t, s.rate)) return false;
+  for (std::size_t i = 0; i < s.inputs.size(); ++i) s.heldInputs[i] = component_.get(*s.inputs[i]);
   return true;
 }
 

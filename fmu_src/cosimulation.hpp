@@ -4,8 +4,8 @@
 //
 // - Inputs are held constant over a step (the component keeps the values the
 //   master set). At a change of an input value the right-hand side jumps: with BDF the solver
-//   goes on at its order and step, its history corrected for the jump of the rate
-//   (nordsieck_jump.hpp: two right-hand sides); otherwise (Adams, before CVODE's first step) it
+//   goes on at its order and step, the rate in its history that after the jump
+//   (nordsieck_jump.hpp: one right-hand side); otherwise (Adams, before CVODE's first step) it
 //   restarts.
 // - Time events (Component::newDiscreteStates' nextEventTime: the constant-rate
 //   deployments' start and stop) are met exactly inside a step: the solver stops
@@ -33,16 +33,19 @@
 //                                                       rhs      steps    error
 //   the plant alone, free                               48.6 k   42.0 k
 //   restart at each input change, Jacobian kept        109.6 k   74.4 k   5.2e-10 rad
-//   history corrected, z_1 only (nordsieck_jump.hpp)    77.9 k   56.6 k   2.0e-10 rad
-//   ... and z_2..z_q by h^j/j! J^(j-1) Delta f          56.2 k   41.2 k   3.7e-7 rad
+//   history kept, z_1 = h f(t, y, u+) (nordsieck_jump)  73.2 k   56.0 k   1.9e-10 rad
+//   ... z_1 += h (f(u+) - f(u-)) instead                77.9 k   56.6 k   2.0e-10 rad
+//   ... and z_2..z_q += h^j/j! J^(j-1) Delta f          56.2 k   41.2 k   3.7e-7 rad
 //   ... z_2 only                                        61.2 k   46.1 k   9.9e-9 rad
 //   ... and the order cut to 2 (to 3)                   94.7 k   64.9 k   1.1e-9 rad (88.3 k, 2.4e-9)
 //   restart, CVODE's Jacobian as it was                161 k
-// (python3 -m orbiflex.benchmark prints the first three rows' figures.) A square wave of the three
-// torques, 1-s steps, 300 s, flipping sign every step, as restart / z_1 corrected (rhs; error
-// against rtol 1e-12): fel 23.2 k / 19.9 k, 2.3e-11 / 3.9e-11 rad (at 100 times the torque: 26.1 k /
-// 28.2 k); pmc 13.0 k / 11.0 k, 1.0e-11 / 4.5e-11 (15.2 k / 17.9 k); sfu 22.0 k / 22.4 k, 1.7e-8 /
-// 2.2e-9; insat2 18.6 k / 19.7 k, 5.5e-10 / 6.2e-10. Internal steps and right-hand sides (rhs,
+// A square wave of the three torques, 1-s steps for 300 s, changing sign at every step, restart /
+// history kept (rhs; largest attitude error against the restart at rtol 1e-12): fel 23.2 k /
+// 19.9 k, 2.3e-11 / 3.7e-11 rad; pmc 13.0 k / 10.7 k, 1.0e-11 / 1.6e-11; sfu 22.0 k / 22.4 k,
+// 1.7e-8 / 2.1e-9; insat2 18.6 k / 19.5 k, 5.5e-10 / 6.6e-10; at 100 times the torque the restart
+// takes fewer rhs (fel 26.1 k / 27.9 k, pmc 15.2 k / 17.7 k, sfu 36.5 k / 39.6 k, insat2 28.1 k /
+// 33.1 k; errors 5.8e-10 / 5.7e-10, 7.9e-11 / 1.1e-10, 1.5e-8 / 2.8e-9, 3.8e-9 / 3.1e-9 rad).
+// Internal steps and right-hand sides (rhs,
 // difference quotients included) for one orbit in 10-s communication steps (insat2: one day in
 // 60-s steps; the last column: 0.1 day; before the new increments, CVODE's difference quotients):
 //                   Adams (functional)     BDF, exact Jacobian            BDF, difference quotients

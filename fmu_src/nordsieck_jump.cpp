@@ -13,13 +13,13 @@
 
 namespace orbiflex {
 
-bool correctHistoryForJump(void* memory, double t, N_Vector rateJump) {
+bool continueWithRate(void* memory, double t, N_Vector rate) {
   auto* cv = static_cast<CVodeMem>(memory);
   if (!cv || cv->cv_lmm != CV_BDF || cv->cv_nst == 0) return false;
   // CVODE stops at its stop time exactly (cvode.c sets t_n to it within round-off): z_0 = y(t).
   if (std::abs(cv->cv_tn - t) > 100 * cv->cv_uround * (std::abs(t) + std::abs(cv->cv_hscale))) return false;
-  // z_1 = h y'(t+) = z_1 + h Delta f (nordsieck_jump.hpp).
-  N_VLinearSum(1.0, cv->cv_zn[1], cv->cv_hscale, rateJump, cv->cv_zn[1]);
+  // z_1 = h y'(t+) (nordsieck_jump.hpp).
+  N_VScale(cv->cv_hscale, rate, cv->cv_zn[1]);
   return true;
 }
 
