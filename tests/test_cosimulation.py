@@ -405,7 +405,8 @@ def test_torques_that_jump_at_every_communication_point_keep_the_accuracy_of_the
     solver's history carried through each jump, cosimulation.hpp): the attitude at rtol 1e-8 stays
     within 1e-8 rad (the tolerance, on angles of order 1 rad) of the same run at rtol 1e-12 at every
     communication point. Keeping CVODE's history uncorrected across the jumps (insat2 + qclc every
-    second) drifted 6.8e-6 rad off, and correcting its higher derivatives too 3.7e-7 rad."""
+    second) drifted 6.8e-6 rad off; correcting its higher derivatives too (nordsieck_jump.hpp) drifts
+    1.7e-7 rad off here on insat2."""
     torques, attitude = ["Q_pitch", "Q_roll", "Q_yaw"], ["pitch", "roll", "yaw"]
     runs = []
     for tolerance in (1e-8, 1e-12):
@@ -414,7 +415,7 @@ def test_torques_that_jump_at_every_communication_point_keep_the_accuracy_of_the
             history = []
             for k in range(300):
                 sign = 1.0 if k % 2 else -1.0
-                slave.set(dict(zip(torques, 1e-2 * sign * (1 + 0.1 * math.sin(k)) * np.array([1.0, -0.5, 0.3]))))
+                slave.set(dict(zip(torques, 0.1 * sign * (1 + 0.1 * math.sin(k)) * np.array([1.0, -0.5, 0.3]))))
                 slave.step(1.0)
                 history.append(slave.get(attitude))
             runs.append(np.array(history))
