@@ -2,6 +2,7 @@
 
 #include "consistent_mass.hpp"
 #include "constants.hpp"
+#include "rotation.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -91,6 +92,78 @@ BodyModel::BodyModel(const BodySpec& spec, bool central, bool thermal, bool stre
     formDeploymentMoments();
     integralsAt(deployFrom_, fixed_);
   }
+  formCouplings(fixed_);
+}
+
+namespace {
+
+// The four couplings of ShapeIntegrals and the value of a term (column r, target, source s) of each.
+enum class Coupling { Q, Spin, K, Mass };
+constexpr Coupling kCouplings[] = {Coupling::Q, Coupling::Spin, Coupling::K, Coupling::Mass};
+
+ModeCoupling& couplingOf(ShapeIntegrals& I, Coupling c) {
+  switch (c) {
+    case Coupling::Q: return I.QTerms;
+    case Coupling::Spin: return I.spinTerms;
+    case Coupling::K: return I.KTerms;
+    default: return I.massTerms;
+  }
+}
+
+int targetCount(Coupling c) { return c == Coupling::Q ? 9 : c == Coupling::Spin ? 3 : 1; }
+
+double couplingValue(const ShapeIntegrals& I, Coupling c, int nz, int r, int target, int s) {
+  switch (c) {
+    case Coupling::Q: return I.Q[r * nz + s].data()[target];
+    case Coupling::Spin: return axial<double>(I.Q[s * nz + r])(target);  // ∫ Phi_r x Phi_s dm
+    case Coupling::K: return I.K(r, s);
+    default: return I.modalMass(r, s);
+  }
+}
+
+}  // namespace
+
+// The couplings' terms, column by column and within a column by source, then target, with
+// the values of I. A term is left out where the integral is zero: for a deploying body,
+// zero at every length (its Q = m_d(l) mPhiPhi, the modal mass Q's trace, the modal block
+// of K sums Kxx, Kmix and Kyy times powers of l).
+void BodyModel::formCouplings(ShapeIntegrals& I) const {
+  const int nz = shapeCount();
+  auto kept = [&](Coupling c, int r, int target, int s) {
+    if (!deploying_) return couplingValue(I, c, nz, r, target, s) != 0.0;
+    const Eigen::Matrix3d& moment = mPhiPhi_[r * nz + s];
+    switch (c) {
+      case Coupling::Q: return moment.data()[target] != 0.0;
+      case Coupling::Spin: return axial<double>(mPhiPhi_[s * nz + r])(target) != 0.0;
+      case Coupling::K:
+        return r < n_ && s < n_ ? Kxx_(r, s) != 0.0 || Kmix_(r, s) != 0.0 || Kyy_(r, s) != 0.0 : I.K(r, s) != 0.0;
+      default: return (moment.array() != 0.0).any();
+    }
+  };
+  for (Coupling c : kCouplings) {
+    ModeCoupling& coupling = couplingOf(I, c);
+    coupling.terms.clear();
+    coupling.start.assign(1, 0);
+    for (int r = 0; r < nz; ++r) {
+      for (int s = 0; s < nz; ++s)
+        for (int target = 0; target < targetCount(c); ++target)
+          if (kept(c, r, target, s)) coupling.terms.push_back({target, s, couplingValue(I, c, nz, r, target, s)});
+      coupling.start.push_back(static_cast<int>(coupling.terms.size()));
+    }
+  }
+}
+
+// The values of the same terms from I (a deploying body at another length).
+void BodyModel::updateCouplings(ShapeIntegrals& I) const {
+  const int nz = shapeCount();
+  for (Coupling c : kCouplings) {
+    ModeCoupling& coupling = couplingOf(I, c);
+    for (int r = 0; r + 1 < static_cast<int>(coupling.start.size()); ++r)
+      for (int k = coupling.start[r]; k < coupling.start[r + 1]; ++k) {
+        ModeCoupling::Term& t = coupling.terms[k];
+        t.value = couplingValue(I, c, nz, r, t.target, t.source);
+      }
+  }
 }
 
 Eigen::Matrix3Xd BodyModel::deploymentShapes(double x, double y) const {
@@ -155,6 +228,7 @@ void BodyModel::integralsAt(double l, ShapeIntegrals& out) const {
   const double ratio = length_ / l;
   out.K.topLeftCorner(n_, n_) = ratio * ratio * ratio * Kxx_ + ratio * Kmix_ + Kyy_ / ratio;
   for (int r = 0; r < n_; ++r) out.C(r, r) = 2.0 * damping_ * std::sqrt(out.K(r, r) * out.modalMass(r, r));
+  updateCouplings(out);
 }
 
 void BodyModel::addBeamNodes(const BodySpec& spec, bool stressFree) {

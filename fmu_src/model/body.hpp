@@ -12,6 +12,26 @@
 
 namespace orbiflex {
 
+// A sparse map from the shape coordinates x to a small result per shape column r: the
+// terms (target, source, value) of column r add value * x(source) to entry `target` of
+// r's result. Only the entries that are not exactly zero are kept (a beam's Y and Z
+// bending modes do not couple, a mode along one axis fills one row of ∫ Phi_r Phi_s^T dm),
+// so skipping the others changes no sum.
+struct ModeCoupling {
+  struct Term {
+    int target, source;
+    double value;
+  };
+  struct Range {
+    const Term *first, *last;
+    const Term* begin() const { return first; }
+    const Term* end() const { return last; }
+  };
+  std::vector<Term> terms;
+  std::vector<int> start;  // column r's terms are [start[r], start[r + 1])
+  Range of(int r) const { return {terms.data() + start[r], terms.data() + start[r + 1]}; }
+};
+
 // The shape integrals of one body in its local frame, u = rho + Phi zeta.
 struct ShapeIntegrals {
   double mass = 0;
@@ -22,7 +42,12 @@ struct ShapeIntegrals {
   std::vector<Eigen::Matrix3d> Q;                // ∫ Phi_r Phi_s^T dm, row-major (r, s)
   Eigen::MatrixXd modalMass;                     // ∫ Phi^T Phi dm
   Eigen::MatrixXd K;                             // Eq. (2.40) quadratic form
-  Eigen::MatrixXd C;                             // modal damping, n x n
+  Eigen::MatrixXd C;                             // modal damping, n x n, diagonal
+  // The same integrals laid out for the equations of motion (BodyModel::formCouplings):
+  ModeCoupling QTerms;     // P_r = P0_r + Σ_s zeta_s Q_rs: target the entry of P_r (column-major)
+  ModeCoupling spinTerms;  // Σ_s zeta_d_s axial(Q_sr) = Σ_s zeta_d_s ∫ Phi_r x Phi_s dm: target the component
+  ModeCoupling KTerms;     // row r of K (target 0)
+  ModeCoupling massTerms;  // row r of modalMass (target 0)
 };
 
 // Shape columns: the n elastic modes (states eta); with thermal deformation
@@ -104,6 +129,8 @@ class BodyModel {
   void addModalNodes(const BodySpec& spec);
   void formIntegrals();
   void formModalStiffness();
+  void formCouplings(ShapeIntegrals& I) const;
+  void updateCouplings(ShapeIntegrals& I) const;
   void formDeploymentMoments();
   Eigen::Matrix3Xd deploymentShapes(double xi, double y) const;  // e_x, G_r, H_r at (xi, y)
   double thermalCoordinate(double x) const { return x; }  // distance from the root (B_c: the centre)

@@ -70,7 +70,6 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   using Matrix3 = Mat3<S>;
   const int nk = bm.modeCount(), nz = bm.shapeCount();
   const ShapeIntegrals& I = integralsOf(bm, b);
-  const Matrix3 Ct = b.C.transpose();
   const Vector3 &A0 = b.A0, &al0 = b.alpha0, &W = b.W;
   const double m = bm.mass();
   // One pass over the shape columns: ∫ Phi zeta_d dm, ∫ Phi zeta_dd0 dm, ∫ (Phi zeta_d) u^T dm, ∫ u x Phi zeta_dd0 dm.
@@ -88,34 +87,33 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   // Material entering (or leaving) a deploying body at its root changes its
   // velocity by l_d e_x: the momentum flux rho l_d^2 e_x acts at u = 0.
   if (bm.deploying()) F0(0) += bm.lineDensity() * b.lengthRate * b.lengthRate;
-  const Matrix3 J = b.N.trace() * Matrix3::Identity() - b.N;  // Eq. (2.36)
-  const Vector3 T0 = b.S.cross(A0) + J * al0 + W.cross(J * W) + 2.0 * (Nv.trace() * W - Nv * W) + Hacc;
+  // With J = tr(N) E - N (Eq. 2.36): J alpha0 = tr(N) alpha0 - N alpha0 and Omega x J Omega = -Omega x N Omega.
+  const S trN = b.N.trace();
+  const Vector3 T0 = b.S.cross(A0) + trN * al0 - b.N * al0 - W.cross(b.N * W) + 2.0 * (Nv.trace() * W - Nv * W) + Hacc;
 
   // Gravity gradient with G = E - 3 lk lk^T applied by its dyad.
-  const Vector3 lk = Ct * l, d = Ct * (b.o - cm), Nl = b.N.transpose() * lk;
+  const Vector3 lk = b.C.transpose() * l, d = b.C.transpose() * (b.o - cm), Nl = b.N.transpose() * lk;
   const Vector3 dG = d - 3.0 * lk.dot(d) * lk;
   const double g = -muOverR3;
   b.force.template head<3>() = g * (m * dG + b.S - 3.0 * lk.dot(b.S) * lk) - F0;
   // axial(G N) = axial(N) - 3 (N^T lk) x lk
   b.force.template segment<3>(3) = g * (b.S.cross(dG) + axial<S>(b.N) - 3.0 * Nl.cross(lk)) - T0;
+  b.elasticEnergy = 0;
+  if (nz == 0) return b.C * F0;
   // Modal rows: gravity minus inertia, S1_r . (g dG - A0) + Z : P_r with
   // Z = g G - [alpha0]x - [Omega]x^2 = (g + Omega.Omega) E - 3 g lk lk^T - Omega Omega^T - [alpha0]x.
   const Vector3 Y = g * dG - A0;
   const Matrix3 Z = (g + W.squaredNorm()) * Matrix3::Identity() - (3.0 * g) * lk * lk.transpose() - W * W.transpose() -
                     skew(al0);
-  b.elasticEnergy = 0;
   for (int r = 0; r < nz; ++r) {
-    // Σ_s zeta_d_s tr([Omega]x Q_sr) = -Omega . Σ_s zeta_d_s axial(Q_sr): three products per mode pair
+    // Σ_s zeta_d_s tr([Omega]x Q_sr) = -Omega . Σ_s zeta_d_s axial(Q_sr), over the couplings' nonzero terms;
+    // the stiffness and modal-mass rows likewise; the modal damping is diagonal.
     Vector3 spin = Vector3::Zero();
+    for (const ModeCoupling::Term& t : I.spinTerms.of(r)) spin(t.target) += b.zetaDot(t.source) * t.value;
     S stiffness = 0, modal = 0;
-    for (int s = 0; s < nz; ++s) {
-      spin += b.zetaDot(s) * axial<double>(I.Q[s * nz + r]);
-      stiffness += I.K(r, s) * b.zeta(s);
-      modal += I.modalMass(r, s) * b.zetaAcc0(s);
-    }
-    S damping = 0;
-    if (r < nk)
-      for (int s = 0; s < nk; ++s) damping += I.C(r, s) * b.zetaDot(s);
+    for (const ModeCoupling::Term& t : I.KTerms.of(r)) stiffness += t.value * b.zeta(t.source);
+    for (const ModeCoupling::Term& t : I.massTerms.of(r)) modal += t.value * b.zetaAcc0(t.source);
+    const S damping = r < nk ? I.C(r, r) * b.zetaDot(r) : S(0);
     b.elasticEnergy += 0.5 * b.zeta(r) * stiffness;  // Eq. (2.40): U_e = zeta^T K zeta / 2
     b.force(6 + r) = I.S1.col(r).dot(Y) + Z.cwiseProduct(b.P[r]).sum() + 2.0 * W.dot(spin) - modal - stiffness - damping;
   }

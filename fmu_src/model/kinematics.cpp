@@ -190,16 +190,18 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
     // Deformation-dependent shape integrals, local frame, u = rho + Phi zeta.
     const int nz = bm.shapeCount();
     const ShapeIntegrals& I = integralsOf(bm, b);
-    // P_r = P0_r + sum_s zeta_s Q_rs, N = N0 + sum_r zeta_r (P0_r^T + P_r), S = S0 + S1 zeta.
+    // P_r = P0_r + sum_s zeta_s Q_rs (over Q's nonzero entries), N = N0 + sum_r zeta_r (P0_r^T + P_r),
+    // S = S0 + S1 zeta.
     b.S = I.S0.cast<S>();
     b.N = I.N0.cast<S>();
     for (int r = 0; r < nz; ++r) {
       const S z = b.zeta(r);
-      Matrix3 P = I.P0[r].cast<S>();
-      for (int s = 0; s < nz; ++s) P += b.zeta(s) * I.Q[r * nz + s];
+      Matrix3& P = b.P[r];
+      P = I.P0[r].cast<S>();
+      S* entry = P.data();
+      for (const ModeCoupling::Term& t : I.QTerms.of(r)) entry[t.target] += b.zeta(t.source) * t.value;
       b.S += z * I.S1.col(r);
       b.N += z * (I.P0[r].transpose() + P);
-      b.P[r] = P;
       b.uCrossPhi[r] = axial(P);
     }
   }
