@@ -132,17 +132,24 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   d.sun = d.attitudeMatrix.transpose() * d.sunOrbit;
   frameKinematics(model, d, q, qd);
 
-  // Instantaneous centre of mass (Eq. 2.11) and the second moments about it.
+  // Instantaneous centre of mass (Eq. 2.11) and the second moments about it. Body k adds
+  // ∫ (o + C u)(o + C u)^T dm = m o o^T + o (C S)^T + (C S) o^T + C N C^T = o h^T + h o^T + C N C^T
+  // with h = m o / 2 + C S: symmetric, so its upper triangle, mirrored after the sum.
   const double M = model.totalMass();
   d.cm.setZero();
   d.Nsys.setZero();
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodyStateT<S>& b = d.body[k];
-    const Vector3 CS = b.C * b.S;
-    const Matrix3 oCS = b.o * CS.transpose();
-    d.cm += model.body(k).mass() * b.o + CS;
-    d.Nsys += model.body(k).mass() * b.o * b.o.transpose() + oCS + oCS.transpose() + (b.C * b.N).lazyProduct(b.C.transpose());
+    const double m = model.body(k).mass();
+    const Vector3 CS = b.C * b.S, h = (0.5 * m) * b.o + CS;
+    const Matrix3 CN = b.C * b.N;
+    d.cm += m * b.o + CS;
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r <= c; ++r) d.Nsys(r, c) += b.o(r) * h(c) + h(r) * b.o(c) + CN.row(r).dot(b.C.row(c));
   }
+  d.Nsys(1, 0) = d.Nsys(0, 1);
+  d.Nsys(2, 0) = d.Nsys(0, 2);
+  d.Nsys(2, 1) = d.Nsys(1, 2);
   d.cm /= M;
   d.Nsys -= M * d.cm * d.cm.transpose();
   d.inertiaSys = d.Nsys.trace() * Matrix3::Identity() - d.Nsys;  // Eq. (2.36)
