@@ -72,24 +72,30 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   const ShapeIntegrals& I = integralsOf(bm, b);
   const Vector3 &A0 = b.A0, &al0 = b.alpha0, &W = b.W;
   const double m = bm.mass();
-  // One pass over the shape columns: ∫ Phi zeta_d dm, ∫ Phi zeta_dd0 dm, ∫ (Phi zeta_d) u^T dm, ∫ u x Phi zeta_dd0 dm.
-  Vector3 S1v = Vector3::Zero(), S1a = Vector3::Zero(), Hacc = Vector3::Zero();
-  Matrix3 Nv = Matrix3::Zero();
-  for (int r = 0; r < nz; ++r) {
-    const S zd = b.zetaDot(r), za = b.zetaAcc0(r);
-    S1v += zd * I.S1.col(r);
-    S1a += za * I.S1.col(r);
-    Nv += zd * b.P[r];
-    Hacc += za * b.uCrossPhi[r];
-  }
   const Vector3 WS = W.cross(b.S);
-  Vector3 F0 = m * A0 + al0.cross(b.S) + W.cross(WS) + 2.0 * W.cross(S1v) + S1a;
+  Vector3 F0 = m * A0 + al0.cross(b.S) + W.cross(WS);
+  // With J = tr(N) E - N (Eq. 2.36): J alpha0 = tr(N) alpha0 - N alpha0 and Omega x J Omega = -Omega x N Omega.
+  const S trN = b.N.trace();
+  Vector3 T0 = b.S.cross(A0) + trN * al0 - b.N * al0 - W.cross(b.N * W);
+  if (nz > 0) {  // the deformation rates' terms (a rigid body has none)
+    // One pass over the shape columns: ∫ Phi zeta_d dm, ∫ Phi zeta_dd0 dm, ∫ (Phi zeta_d) u^T dm, ∫ u x Phi zeta_dd0 dm.
+    Vector3 S1v = Vector3::Zero(), S1a = Vector3::Zero(), Hacc = Vector3::Zero();
+    Matrix3 Nv = Matrix3::Zero();
+    for (int r = 0; r < nz; ++r) {
+      const S zd = b.zetaDot(r), za = b.zetaAcc0(r);
+      S1v += zd * I.S1.col(r);
+      S1a += za * I.S1.col(r);
+      Nv += zd * b.P[r];
+      Hacc += za * b.uCrossPhi[r];
+    }
+    F0 += 2.0 * W.cross(S1v);
+    F0 += S1a;
+    T0 += 2.0 * (Nv.trace() * W - Nv * W);
+    T0 += Hacc;
+  }
   // Material entering (or leaving) a deploying body at its root changes its
   // velocity by l_d e_x: the momentum flux rho l_d^2 e_x acts at u = 0.
   if (bm.deploying()) F0(0) += bm.lineDensity() * b.lengthRate * b.lengthRate;
-  // With J = tr(N) E - N (Eq. 2.36): J alpha0 = tr(N) alpha0 - N alpha0 and Omega x J Omega = -Omega x N Omega.
-  const S trN = b.N.trace();
-  const Vector3 T0 = b.S.cross(A0) + trN * al0 - b.N * al0 - W.cross(b.N * W) + 2.0 * (Nv.trace() * W - Nv * W) + Hacc;
 
   // Gravity gradient with G = E - 3 lk lk^T applied by its dyad.
   const Vector3 lk = b.C.transpose() * l, d = b.C.transpose() * (b.o - cm), Nl = b.N.transpose() * lk;
