@@ -14,9 +14,9 @@ namespace orbiflex {
 
 // A sparse map from the shape coordinates x to a small result per shape column r: the
 // terms (target, source, value) of column r add value * x(source) to entry `target` of
-// r's result. Only the entries that are not exactly zero are kept (a beam's Y and Z
-// bending modes do not couple, a mode along one axis fills one row of ∫ Phi_r Phi_s^T dm),
-// so skipping the others changes no sum.
+// r's result. Only the entries that can be nonzero are kept (a beam's Y and Z bending
+// modes do not couple in K or the modal mass, a mode along one axis fills one entry of
+// ∫ Phi_r Phi_s^T dm): the others are exact zeros, so skipping them changes no sum.
 struct ModeCoupling {
   struct Term {
     int target, source;
