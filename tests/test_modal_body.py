@@ -325,11 +325,18 @@ def test_json_modal_file_and_rescaling(tmp_path):
 
 
 def test_insat2_fe_array_is_what_the_script_writes():
+    """The grid (nodes, masses) to the bit; the modes to the rounding of the eigen-solve, which is not
+    the same from machine to machine: the OpenBLAS under numpy and scipy picks its kernels by CPU
+    (DYNAMIC_ARCH). Measured between the shipped file and a run on another machine: shapes 1.0e-11 of
+    their largest entry, frequencies 5.6e-13 relative; the bounds leave a factor 100."""
     shipped = np.load(REPO / "configs" / "fe" / "insat2_array.npz")
     generated = make_modal.insat2_array()
     assert sorted(shipped.files) == sorted(generated)
-    for key, value in generated.items():
-        assert np.array_equal(shipped[key], value), key
+    for key in ("nodes", "mass"):
+        assert np.array_equal(shipped[key], generated[key]), key
+    shapes = generated["shapes"]
+    assert np.abs(shipped["shapes"] - shapes).max() <= 1e-9 * np.abs(shapes).max()
+    assert np.allclose(shipped["frequency"], generated["frequency"], rtol=6e-11, atol=0.0)
     craft = Spacecraft.from_yaml(REPO / "configs" / "insat2_fe.yaml")
     array = craft.body("solar_array").to_core()
     assert array["mass"] == pytest.approx(60.0)
