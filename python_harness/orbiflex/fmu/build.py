@@ -63,6 +63,10 @@ def variable_table(resources: Path) -> dict:
 BINARY_DIRECTORY = {2: {"linux": "binaries/linux64", "windows": "binaries/win64"},
                     3: {"linux": "binaries/x86_64-linux", "windows": "binaries/x86_64-windows"}}
 
+#: zlib's level for the FMU's entries: the fastest. Against the default (6), an insat2 FMU takes
+#: 0.24 s instead of 0.48 s to package and 4.1 MB instead of 3.6 MB, and unpacks in the same 0.10 s.
+FMU_COMPRESSION = 1
+
 
 def model_identifier(cfg: dict, controller: dict | None = None) -> str:
     """The FMU's modelIdentifier, unique per spacecraft and controller type: ``orbiflex_<name>`` or
@@ -166,7 +170,7 @@ def package_fmu(resources: Path, xml: str, output: Path, *, model_identifier: st
     ``output`` with the zip comment ``comment``, replacing it only once complete."""
     partial = output.with_name(f"{output.name}.{os.getpid()}.partial")   # one per process: parallel test workers
     binaries = BINARY_DIRECTORY[fmi_version]
-    with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
+    with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED, compresslevel=FMU_COMPRESSION) as z:
         z.comment = comment
         z.writestr("modelDescription.xml", xml)
         z.write(core_binary("orbiflex.so"), f"{binaries['linux']}/{model_identifier}.so")

@@ -125,6 +125,13 @@ _BOOKKEEPING = ("status", "error", "spec_hash")
 _SPEC_KEYS = ("description", "config", "duration_orbits", "controller", "grid", "metrics", "solver")
 _PLOT_COLUMNS = 3
 _ANNOTATE_MAX_CELLS = 64
+#: The sweep plot's layout, fixed rather than found by a layout engine (tight_layout measured every
+#: text of the figure: 0.6 s of a 1.4-s plot of 10 heat maps, time no worker shares): a panel's size,
+#: the margins around the panels (left, right, bottom, top) [in], and the gaps between panels
+#: (across, down) as fractions of a panel's width and height, room for a colour bar and the labels.
+_PANEL_SIZE = (4.2, 3.2)
+_PANEL_MARGINS = (0.95, 0.6, 0.8, 0.8)
+_PANEL_GAPS = (0.6, 0.6)
 
 
 class SweepError(OrbiflexError):
@@ -838,7 +845,11 @@ def _plot(path, rows, spec, plan):
     count = len(columns)
     ncols = min(_PLOT_COLUMNS, count)
     nrows = math.ceil(count / ncols)
-    figure, panels = plt.subplots(nrows, ncols, figsize=(4.2 * ncols, 3.2 * nrows), squeeze=False)
+    width, height = _PANEL_SIZE[0] * ncols, _PANEL_SIZE[1] * nrows
+    left, right, bottom, top = _PANEL_MARGINS
+    figure, panels = plt.subplots(nrows, ncols, figsize=(width, height), squeeze=False, gridspec_kw=dict(
+        left=left / width, right=1 - right / width, bottom=bottom / height, top=1 - top / height,
+        wspace=_PANEL_GAPS[0], hspace=_PANEL_GAPS[1]))
     first = spec.axes[0]
     for ax, column in zip(panels.flat, columns):
         values = np.array([row[column] for row in rows])
@@ -861,8 +872,6 @@ def _plot(path, rows, spec, plan):
         ax.set_visible(False)
     figure.suptitle(f"{spec.path.stem}: {spec.config.name}, {spec.controller['type']}, "
                     f"{spec.duration_orbits:g} orbit(s)")
-    figure.tight_layout()
-    figure.set_layout_engine(None)   # tight_layout leaves a placeholder engine, for which savefig draws the figure twice
     figure.savefig(path, dpi=110)
     plt.close(figure)
     return path
@@ -885,5 +894,8 @@ def _heat_map(figure, ax, grid, axes):
     ax.set_xlabel(_label(axes[1]), fontsize="small")
     if grid.size <= _ANNOTATE_MAX_CELLS:
         for (i, j), value in np.ndenumerate(grid):
+            # Viridis grows lighter with the value: white text on its darker half, black on its lighter
+            # half and on a gap (no box behind the text: drawing 160 of them took a third of the plot).
+            dark = not math.isnan(value) and image.norm(value) < 0.5
             ax.text(j, i, "n/a" if math.isnan(value) else f"{value:.3g}", ha="center", va="center",
-                    fontsize="x-small", color="black", backgroundcolor=(1, 1, 1, 0.6))
+                    fontsize="x-small", color="white" if dark else "black")
