@@ -9,23 +9,34 @@ namespace orbiflex {
 //   [ m E      -[S]x    ∫Phi      ]
 //   [ [S]x      J       ∫u x Phi  ]
 //   [ ∫Phi^T   (.)^T    ∫Phi^T Phi ]
-template <class S> void bodyMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
-  const int nz = bm.shapeCount();
-  const ShapeIntegrals& I = integralsOf(bm, b);
-  const Mat3<S> J = b.N.trace() * Mat3<S>::Identity() - b.N;
-  b.Mk.template topLeftCorner<3, 3>() = bm.mass() * Mat3<S>::Identity();
-  b.Mk.template block<3, 3>(0, 3) = -skew(b.S);
-  b.Mk.template block<3, 3>(3, 0) = skew(b.S);
-  b.Mk.template block<3, 3>(3, 3) = J;
-  for (int r = 0; r < nz; ++r) {
-    const Vec3<S>& h = b.uCrossPhi[r];  // ∫ u x Phi_r dm
-    b.Mk.template block<3, 1>(0, 6 + r) = I.S1.col(r).template cast<S>();
-    b.Mk.template block<3, 1>(3, 6 + r) = h;
-    b.Mk.template block<1, 3>(6 + r, 0) = I.S1.col(r).transpose().template cast<S>();
-    b.Mk.template block<1, 3>(6 + r, 3) = h.transpose();
-  }
+// Mk holds its columns over zeta_dot (it is symmetric: projectMassMatrix reads its rows
+// over (V, Omega) from them, and applies the rigid 6 x 6 block from m, S and N). Of these,
+// ∫Phi and ∫Phi^T Phi are constant unless the body deploys: DataT's constructor writes
+// them (massMatrixConstants), and each evaluation ∫u x Phi.
+template <class S> void massMatrixConstants(const ShapeIntegrals& I, BodyStateT<S>& b) {
+  const int nz = static_cast<int>(I.S1.cols());
+  for (int r = 0; r < nz; ++r) b.Mk.template block<3, 1>(0, 6 + r) = I.S1.col(r).template cast<S>();
   b.Mk.bottomRightCorner(nz, nz) = I.modalMass.cast<S>();
 }
+
+template <class S> void bodyMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
+  if (bm.deploying()) massMatrixConstants(b.integrals, b);
+  for (int r = 0; r < bm.shapeCount(); ++r) b.Mk.template block<3, 1>(3, 6 + r) = b.uCrossPhi[r];  // ∫ u x Phi_r dm
+}
+
+namespace {
+// The rigid rows of Mk times (V, Omega) = x: [m V - S x Omega; S x V + J Omega], each row summed
+// in the order of the columns of the dense block without its zeros.
+template <class S, class Out>
+void rigidMass(double m, const Vec3<S>& s, const Mat3<S>& J, const Eigen::Matrix<S, 6, 1>& x, Out& out) {
+  out(0) = m * x(0) + s(2) * x(4) - s(1) * x(5);
+  out(1) = m * x(1) - s(2) * x(3) + s(0) * x(5);
+  out(2) = m * x(2) + s(1) * x(3) - s(0) * x(4);
+  out(3) = -s(2) * x(1) + s(1) * x(2) + J(0, 0) * x(3) + J(0, 1) * x(4) + J(0, 2) * x(5);
+  out(4) = s(2) * x(0) - s(0) * x(2) + J(1, 0) * x(3) + J(1, 1) * x(4) + J(1, 2) * x(5);
+  out(5) = -s(1) * x(0) + s(0) * x(1) + J(2, 0) * x(3) + J(2, 1) * x(4) + J(2, 2) * x(5);
+}
+}  // namespace
 
 // Kane's projection of the body mass matrix on the body's active columns,
 // MJ = Mk JL and MJJ = JL^T Mk JL (its upper triangle). The columns are
@@ -34,14 +45,17 @@ template <class S> void bodyMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
 // modal ones, on which JL is the unit vector of the mode: there MJ is the
 // column of Mk and MJJ a row of MJ or the modal mass. Rows of JL: 6 rigid
 // (V, Omega), nk modal, nx thermal and deployment.
+
 template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
   const int nk = bm.modeCount(), rows = 6 + bm.shapeCount();
   const int na = static_cast<int>(b.JL.cols()), ng = na - nk;
   const bool extra = rows > 6 + nk;  // thermal or deployment rows
+  const double m = bm.mass();
+  const Mat3<S> J = b.N.trace() * Mat3<S>::Identity() - b.N;  // Eq. (2.36)
   for (int c = 0; c < ng; ++c) {
     auto mj = b.MJ.col(c);
     const Eigen::Matrix<S, 6, 1> rigid = b.JL.col(c).template head<6>();
-    mj.template head<6>().noalias() = b.Mk.template topLeftCorner<6, 6>() * rigid;
+    rigidMass(m, b.S, J, rigid, mj);
     for (int i = 6; i < rows; ++i) mj(i) = b.Mk.col(i).template head<6>().dot(rigid);  // Mk is symmetric
     if (extra)
       for (int x = 6 + nk; x < rows; ++x) mj += b.Mk.col(x) * b.JL(x, c);
@@ -126,6 +140,8 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   return b.C * F0;
 }
 
+template void massMatrixConstants(const ShapeIntegrals&, BodyState&);
+template void massMatrixConstants(const ShapeIntegrals&, BodyStateT<DualNumber>&);
 template void bodyMassMatrix(const BodyModel&, BodyState&);
 template void projectMassMatrix(const BodyModel&, BodyState&);
 template void projectMassMatrix(const BodyModel&, BodyStateT<DualNumber>&);

@@ -8,6 +8,9 @@
 
 namespace orbiflex {
 
+// The body mass matrix's blocks that depend on the shape integrals alone (DataT's constructor;
+// a deploying body's at every evaluation), and those that depend on the deformation.
+template <class S> void massMatrixConstants(const ShapeIntegrals& I, BodyStateT<S>& b);
 template <class S> void bodyMassMatrix(const BodyModel& bm, BodyStateT<S>& b);
 // MJ = Mk JL and MJJ = JL^T Mk JL (Kane's projection on the body's active columns).
 template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b);
