@@ -156,6 +156,7 @@ double Plant::get(const Variable& v) {
     case Binding::Output:
       evaluateModel();
       if (v.output == OutputKind::FltMass || v.output == OutputKind::FltForce) reducedDynamics(*model_, *data_);
+      outputQuantities(*model_, *data_);
       return outputValue(*model_, *data_, v);
   }
   return 0;

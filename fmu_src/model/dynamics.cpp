@@ -133,36 +133,20 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   d.sun = d.attitudeMatrix.transpose() * d.sunOrbit;
   frameKinematics(model, d, q, qd);
 
-  // Instantaneous centre of mass (Eq. 2.11) and the second moments about it. Body k adds
-  // ∫ (o + C u)(o + C u)^T dm = m o o^T + o (C S)^T + (C S) o^T + C N C^T = o h^T + h o^T + C N C^T
-  // with h = m o / 2 + C S: symmetric, so its upper triangle, mirrored after the sum.
+  // Instantaneous centre of mass (Eq. 2.11).
   const double M = model.totalMass();
   d.cm.setZero();
-  d.Nsys.setZero();
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodyStateT<S>& b = d.body[k];
-    const double m = model.body(k).mass();
-    const Vector3 CS = b.C * b.S, h = (0.5 * m) * b.o + CS;
-    const Matrix3 CN = b.C * b.N;
-    d.cm += m * b.o + CS;
-    for (int c = 0; c < 3; ++c)
-      for (int r = 0; r <= c; ++r) d.Nsys(r, c) += b.o(r) * h(c) + h(r) * b.o(c) + CN.row(r).dot(b.C.row(c));
+    d.cm += model.body(k).mass() * b.o + b.C * b.S;
   }
-  d.Nsys(1, 0) = d.Nsys(0, 1);
-  d.Nsys(2, 0) = d.Nsys(0, 2);
-  d.Nsys(2, 1) = d.Nsys(1, 2);
   d.cm /= M;
-  d.Nsys -= M * d.cm * d.cm.transpose();
-  d.inertiaSys = d.Nsys.trace() * Matrix3::Identity() - d.Nsys;  // Eq. (2.36)
   d.l = d.attitudeMatrix.row(1).transpose();  // Eq. (2.39): the local vertical Y_s in F_c
 
   d.massExt.setZero();
   d.momentum.setZero();
-  d.linearMomentum.setZero();
-  d.angularMomentum.setZero();
   d.forceExt.setZero();
   d.cmAccel0.setZero();
-  d.potentialElastic = 0;
   d.solarForce.setZero();
   d.solarTorque.setZero();
   d.dragForce.setZero();
@@ -176,12 +160,6 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     const std::vector<int>& cols = model.activeColumns(k);
     const int na = static_cast<int>(cols.size());
     projectMassMatrix(bm, b);
-    // Momenta of the body (local): linear, and angular about its origin.
-    Eigen::Matrix<S, 6, 1> p = Eigen::Matrix<S, 6, 1>::Zero();
-    for (int c = 0; c < na; ++c) p += b.MJ.col(c).template head<6>() * d.qdExt(cols[c]);
-    const Vector3 linear = b.C * p.template head<3>();
-    d.linearMomentum += linear;
-    d.angularMomentum += b.o.cross(linear) + b.C * p.template tail<3>();
     d.cmAccel0 += bodyForce(bm, b, d.l, d.cm, d.orbit.muOverR3);
     const BodySpec& spec = model.spacecraft().bodies[k];
     if (model.environmentActive() && spec.surface.active) {
@@ -218,10 +196,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
       d.momentum.col(cols[c]).noalias() += b.C * b.MJ.col(c).template head<3>();
       d.forceExt(cols[c]) += b.JF(c);
     }
-    d.potentialElastic += b.elasticEnergy;
   }
-  // Angular momentum about the centre of mass, in F_s components.
-  d.angularMomentum = d.attitudeMatrix * (d.angularMomentum - d.cm.cross(d.linearMomentum));
   // Kinetic energy relative to the moving centre of mass: subtract the motion
   // of C^f (DESIGN §4.2), i.e. a point mass -M at the centre of mass.
   const int nc = static_cast<int>(d.massExt.cols());
@@ -243,8 +218,8 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   const Matrix3& E = d.E;
   d.rhs.template head<3>() += inputs.generalizedTorque + E.transpose() * inputs.bodyTorque;
 
-  d.scratchExt.noalias() = d.massExt * d.qdExt;  // generalized momenta dT/dq_dot (and of the prescribed motion)
   if (model.spacecraft().thesisMassRate) {
+    d.scratchExt.noalias() = d.massExt * d.qdExt;  // generalized momenta dT/dq_dot (and of the prescribed motion)
     switch (model.spacecraft().massRateScope) {
       case Spacecraft::MassRateScope::System:
         d.rhs.noalias() -= thesisMassRate(model, d) * d.scratchExt.head(n);
@@ -266,27 +241,9 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   d.solver.solveInPlace(d.qdd);
   d.qddExt.head(n) = d.qdd;
   d.qddExt.tail(np) = d.prescribedAcc;
-  // Torque that enforces each slew: its row of the extended equations.
-  for (int s = 0; s < d.slewTorque.size(); ++s)
-    d.slewTorque(s) = d.massExt.row(n + 1 + s).dot(d.qddExt) - d.forceExt(n + 1 + s);
-
   d.inputs = inputs;
-  d.reducedValid = false;
-
-  // Energies: T = T2 + T1 + T0 over the velocities (q_d, slew rates) and theta_d;
-  // Jacobi integral T2 - T0 + U.
-  d.kinetic = 0.5 * d.qdExt.dot(d.scratchExt);
-  const double thetaDot = d.orbit.thetaDot;
-  d.kinetic0 = 0.5 * thetaDot * thetaDot * d.massExt(n, n);
-  const S kinetic1 = thetaDot * (d.massExt.row(n).dot(d.qdExt) - d.massExt(n, n) * thetaDot);
-  d.kinetic2 = d.kinetic - kinetic1 - d.kinetic0;
-  // Eq. (2.38) without the constant -mu M / R; with I = tr(N) E - N it reads
-  // mu/(2 R^3) (tr N - 3 l^T N l), N the second moments about C^f.
-  d.potentialGravity = 0.5 * d.orbit.muOverR3 * (d.Nsys.trace() - 3.0 * d.l.dot(d.Nsys * d.l));
-  // Eq. (3.11) and its rate.
-  d.omegaLib = E * qd.template head<3>();
-  d.omegaLibDot = E * d.qdd.template head<3>() + d.Edot * qd.template head<3>();
-  return finiteValues(d.qdd) && std::isfinite(scalarValue(d.kinetic));
+  d.reducedValid = d.outputsValid = false;
+  return finiteValues(d.qdd);
 }
 
 template struct DataT<double>;

@@ -99,15 +99,20 @@ template <class S> struct DataT {
   // F_c -> F_s; the matrix E of omega = E (attitude speeds) (Eq. 2.2; the identity
   // with a quaternion) and its rate
   Matrix3 attitudeMatrix, E, Edot;
-  Vector3 l, sun, cm, omegaLib, omegaLibDot;  // sun: F_c components
-  Vector3 linearMomentum, angularMomentum;    // about O_c in F_c; then about C^f in F_s
+  Vector3 l, sun, cm;                         // sun: F_c components
   Eigen::VectorXd slewAngle;                  // per slewing body
-  Vector slewTorque;
-  Matrix3 Nsys, inertiaSys;
   // Environment (issue 12): the instant's state, and the loads' resultants in F_c
   // (forces; torques about O_c, then about C^f after the evaluation).
   EnvironmentState environment;
   Vector3 solarForce, solarTorque, dragForce, dragTorque;
+
+  // What the outputs alone need (the derivatives none of it), formed on request from the
+  // last evaluation by outputQuantities().
+  bool outputsValid = false;
+  Vector3 omegaLib, omegaLibDot;              // Eq. (3.11) and its rate
+  Vector3 linearMomentum, angularMomentum;    // about O_c in F_c; then about C^f in F_s
+  Vector slewTorque;
+  Matrix3 Nsys, inertiaSys;                   // second moments and inertia about C^f, F_c
   S kinetic = 0, kinetic2 = 0, kinetic0 = 0, potentialGravity = 0, potentialElastic = 0;
 };
 using Data = DataT<double>;
@@ -122,6 +127,10 @@ bool evaluate(const Model& model, DataT<S>& data, double t, const Eigen::Ref<con
 
 // Forms Data::fltMass and fltForce from the last evaluation (Eq. 5.8a).
 template <class S> void reducedDynamics(const Model& model, DataT<S>& data);
+
+// Forms the output quantities of Data (energies, momenta, system inertia, slew torques, Eq. 3.11's
+// rates) from the last evaluation (output_quantities.cpp).
+template <class S> void outputQuantities(const Model& model, DataT<S>& data);
 
 // Times (after `after`) where a constant-rate deployment starts or stops, or
 // +infinity: there the length rate jumps and the material's momentum with it.

@@ -22,6 +22,7 @@ bool TangentModel::directional(const Model& model, double t, const Eigen::Vector
 
 double TangentModel::output(const Model& model, const Variable& v) {
   if (v.output == OutputKind::FltMass || v.output == OutputKind::FltForce) reducedDynamics(model, data_);
+  outputQuantities(model, data_);
   return outputValue(model, data_, v).d;
 }
 

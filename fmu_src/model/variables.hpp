@@ -86,8 +86,8 @@ class VariableTable {
 // The spacecraft number a parameter stands for.
 double& parameter(Spacecraft& sc, const Variable& v);
 inline double parameter(const Spacecraft& sc, const Variable& v) { return parameter(const_cast<Spacecraft&>(sc), v); }
-// An output's value from the last evaluation (data); with
-// dual numbers, its directional derivative too. Instantiated for double and DualNumber.
+// An output's value from the last evaluation (data) and its outputQuantities() (and
+// reducedDynamics() for M~ and F~); with dual numbers, its directional derivative too. Instantiated for double and DualNumber.
 template <class S>
 S outputValue(const Model& model, const DataT<S>& data, const Variable& v);
 

@@ -649,6 +649,7 @@ VectorXd plantFunction(const Model& model, Data& data, const std::vector<const V
   const int n = model.coordinateCount(), nx = static_cast<int>(x.size());
   if (!evaluate(model, data, t, x.head(nx - n), x.tail(n), in)) throw std::runtime_error("evaluation failed");
   reducedDynamics(model, data);
+  outputQuantities(model, data);
   VectorXd y(nx + outputs.size());
   y << data.configurationRate, data.qdd, VectorXd::Zero(outputs.size());
   for (std::size_t i = 0; i < outputs.size(); ++i) y(nx + i) = outputValue(model, data, *outputs[i]);

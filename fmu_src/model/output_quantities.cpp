@@ -1,0 +1,73 @@
+#include "dynamics.hpp"
+
+namespace orbiflex {
+
+// What only the outputs need, from the last evaluation: the derivatives need none of it.
+template <class S> void outputQuantities(const Model& model, DataT<S>& d) {
+  using Vector3 = Vec3<S>;
+  using Matrix3 = Mat3<S>;
+  if (d.outputsValid) return;
+  d.outputsValid = true;
+  const int n = model.coordinateCount();
+  const double M = model.totalMass();
+  // Second moments about the centre of mass. Body k adds
+  // ∫ (o + C u)(o + C u)^T dm = m o o^T + o (C S)^T + (C S) o^T + C N C^T = o h^T + h o^T + C N C^T
+  // with h = m o / 2 + C S: symmetric, so its upper triangle, mirrored after the sum.
+  d.Nsys.setZero();
+  for (int k = 0; k < model.bodyCount(); ++k) {
+    const BodyStateT<S>& b = d.body[k];
+    const double m = model.body(k).mass();
+    const Vector3 h = (0.5 * m) * b.o + b.C * b.S;
+    const Matrix3 CN = b.C * b.N;
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r <= c; ++r) d.Nsys(r, c) += b.o(r) * h(c) + h(r) * b.o(c) + CN.row(r).dot(b.C.row(c));
+  }
+  d.Nsys(1, 0) = d.Nsys(0, 1);
+  d.Nsys(2, 0) = d.Nsys(0, 2);
+  d.Nsys(2, 1) = d.Nsys(1, 2);
+  d.Nsys -= M * d.cm * d.cm.transpose();
+  d.inertiaSys = d.Nsys.trace() * Matrix3::Identity() - d.Nsys;  // Eq. (2.36)
+
+  // Momenta of every body (local: linear, and angular about its origin, MJ's rows (V, Omega)
+  // times the speeds), summed in F_c about O_c; the angular momentum then about the centre of
+  // mass, in F_s components.
+  d.linearMomentum.setZero();
+  d.angularMomentum.setZero();
+  d.potentialElastic = 0;
+  for (int k = 0; k < model.bodyCount(); ++k) {
+    const BodyStateT<S>& b = d.body[k];
+    const std::vector<int>& cols = model.activeColumns(k);
+    Eigen::Matrix<S, 6, 1> p = Eigen::Matrix<S, 6, 1>::Zero();
+    for (int c = 0; c < static_cast<int>(cols.size()); ++c) p += b.MJ.col(c).template head<6>() * d.qdExt(cols[c]);
+    const Vector3 linear = b.C * p.template head<3>();
+    d.linearMomentum += linear;
+    d.angularMomentum += b.o.cross(linear) + b.C * p.template tail<3>();
+    d.potentialElastic += b.elasticEnergy;
+  }
+  d.angularMomentum = d.attitudeMatrix * (d.angularMomentum - d.cm.cross(d.linearMomentum));
+
+  // Torque that enforces each slew: its row of the extended equations.
+  for (int s = 0; s < d.slewTorque.size(); ++s)
+    d.slewTorque(s) = d.massExt.row(n + 1 + s).dot(d.qddExt) - d.forceExt(n + 1 + s);
+
+  // Energies: T = T2 + T1 + T0 over the velocities (q_d, slew rates) and theta_d, with the
+  // generalized momenta dT/dq_dot = massExt qdExt; Jacobi integral T2 - T0 + U.
+  d.scratchExt.noalias() = d.massExt * d.qdExt;
+  d.kinetic = 0.5 * d.qdExt.dot(d.scratchExt);
+  const double thetaDot = d.orbit.thetaDot;
+  d.kinetic0 = 0.5 * thetaDot * thetaDot * d.massExt(n, n);
+  const S kinetic1 = thetaDot * (d.massExt.row(n).dot(d.qdExt) - d.massExt(n, n) * thetaDot);
+  d.kinetic2 = d.kinetic - kinetic1 - d.kinetic0;
+  // Eq. (2.38) without the constant -mu M / R; with I = tr(N) E - N it reads
+  // mu/(2 R^3) (tr N - 3 l^T N l), N the second moments about C^f.
+  d.potentialGravity = 0.5 * d.orbit.muOverR3 * (d.Nsys.trace() - 3.0 * d.l.dot(d.Nsys * d.l));
+  // Eq. (3.11) and its rate.
+  const Vector3 rate = d.qdExt.template head<3>();
+  d.omegaLib = d.E * rate;
+  d.omegaLibDot = d.E * d.qdd.template head<3>() + d.Edot * rate;
+}
+
+template void outputQuantities(const Model&, Data&);
+template void outputQuantities(const Model&, DataT<DualNumber>&);
+
+}  // namespace orbiflex
