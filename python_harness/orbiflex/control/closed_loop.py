@@ -224,43 +224,62 @@ def simulate_cosimulation_loop(fmu_path, controllers, *, t_end, rtol=1e-10, para
                 if name in owner:
                     raise SimulationError(f"plant input {name} is set by both {owner[name]} and {block.name}")
                 owner[name] = block.name
-        read_plant = {block: plant.reader([plant.vr(n) for n in block.reads]) for block in blocks}
-        input_slots = {block: np.array([plant.input_names.index(n) for n in block.writes]) for block in blocks}
-        write_inputs = plant.writer([plant.vr(n) for n in plant.input_names])
-        read_states = plant.reader([plant.vr(n) for n in plant.state_names])
-        read_record = plant.reader([plant.vr(n) for n in record])
+        u = plant.values([plant.vr(n) for n in plant.input_names])
         reached = _progress_bar(stack, t_end) if progress else None
-        instants = {b: [k * b.sample_time for k in range(int(math.ceil(t_end / b.sample_time - 1e-9)))]
-                    for b in blocks}
-        points = _merged_instants([t for ts in instants.values() for t in ts], t_end)
-        points = [0.0, *points, t_end]
-        u = np.zeros(len(plant.input_names))
-        times, states, inputs, outputs = [], [], [], []
-        for k, t in enumerate(points):
-            for block in blocks:
-                if not _is_multiple(t, block.sample_time) or _same_time(t, t_end):
-                    continue
-                out = block.respond(read_plant[block]())
+        points, schedule = _schedule(plant, blocks, t_end, record)
+        nx, nr = plant.nx, len(record)
+        times, states = np.array(points), np.empty((len(points), nx))
+        inputs, outputs = np.empty((len(points), len(plant.input_names))), np.empty((len(points), nr))
+        for k, (t, (read, due)) in enumerate(zip(points, schedule)):
+            read.get()   # one fmi2GetReal: the states, the recorded outputs, what the blocks due read
+            values = read.values
+            states[k], outputs[k] = values[:nx], values[nx:nx + nr]
+            for block, y, slots in due:
+                out = block.respond(values[y])
                 if not np.isfinite(out).all():
                     raise SimulationError(f"{block.name} returned non-finite outputs {out} at t = {t:.6g} s")
-                u[input_slots[block]] = out
+                u.values[slots] = out
                 block.fmu.step_to(t + block.sample_time)
-            times.append(t)
-            states.append(read_states())
-            inputs.append(u.copy())
-            outputs.append(read_record())
+            inputs[k] = u.values
             if k + 1 < len(points):
-                write_inputs(u)
+                u.set()
                 plant.step_to(points[k + 1])
                 if reached is not None:
                     reached(points[k + 1])
-        states, inputs, outputs = np.array(states), np.array(inputs), np.array(outputs)
         return {
-            "time": np.array(times),
+            "time": times,
             "states": {name: states[:, j] for j, name in enumerate(plant.state_names)},
             "inputs": {name: inputs[:, j] for j, name in enumerate(plant.input_names)},
             "outputs": {name: outputs[:, j] for j, name in enumerate(record)},
         }
+
+
+def _schedule(plant, blocks, t_end, record):
+    """The communication points of a Co-Simulation loop (0, every block's instants k h in between,
+    merged within rounding, and ``t_end``) and, for each, what happens there: ``(read, due)``,
+    ``read`` the plant values (:meth:`orbiflex.fmu.plant.FmuInstance.values`) of the states, then
+    ``record``, then the reads of the blocks due, and ``due`` those blocks, each with the slice of
+    ``read.values`` it reads and the indices of the plant inputs it writes. A block is due at the
+    points that are multiples of its sample time, except ``t_end`` (and what is within rounding of
+    it). Points with the same blocks due share one ``read``."""
+    instants = [np.arange(math.ceil(t_end / b.sample_time - 1e-9)) * b.sample_time for b in blocks]
+    points = [0.0, *_merged_instants(np.concatenate([np.empty(0), *instants]), t_end), t_end]
+    inner = np.array(points[:-1])
+    due_at = np.empty((len(inner), len(blocks)), dtype=bool)
+    for j, block in enumerate(blocks):
+        due_at[:, j] = _is_multiple(inner, block.sample_time) & ~_same_time(inner, t_end)
+    due_at = [tuple(row) for row in due_at.tolist()] + [(False,) * len(blocks)]
+    head = [plant.vr(n) for n in [*plant.state_names, *record]]
+    exchanges = {}
+    for pattern in set(due_at):
+        refs, due = list(head), []
+        for block, is_due in zip(blocks, pattern):
+            if is_due:
+                due.append((block, slice(len(refs), len(refs) + len(block.reads)),
+                            np.array([plant.input_names.index(n) for n in block.writes])))
+                refs += [plant.vr(n) for n in block.reads]
+        exchanges[pattern] = (plant.values(refs), due)
+    return points, [exchanges[pattern] for pattern in due_at]
 
 
 def _progress_bar(stack, t_end):
@@ -387,15 +406,21 @@ class _Loop:
 
 
 def _same_time(a, b):
-    return abs(a - b) <= 1e-9 * max(1.0, abs(a), abs(b))
+    """Whether the times a and b (numbers or arrays) are the same instant within rounding."""
+    return np.abs(a - b) <= 1e-9 * np.maximum(1.0, np.maximum(np.abs(a), np.abs(b)))
 
 
 def _merged_instants(instants, t_end):
-    """Sorted instants in (0, t_end), those within rounding of each other merged into one."""
+    """Sorted instants in (0, t_end), a list, those within rounding of each other (and of t_end)
+    merged into the first."""
+    t = np.unique(np.asarray(instants, dtype=float))   # sorted, each value once
+    t = t[(t > 0) & (t < t_end) & ~_same_time(t, t_end)].tolist()
+    if not np.any(_same_time(np.array(t[1:]), np.array(t[:-1]))):
+        return t
     merged = []
-    for t in sorted(instants):
-        if 0 < t < t_end and not _same_time(t, t_end) and not (merged and _same_time(t, merged[-1])):
-            merged.append(t)
+    for instant in t:
+        if not (merged and _same_time(instant, merged[-1])):
+            merged.append(instant)
     return merged
 
 
@@ -411,8 +436,8 @@ def _refuse_algebraic_loops(plant, reads):
 
 
 def _is_multiple(t, step):
-    k = round(t / step)
-    return abs(t - k * step) <= 1e-9 * max(1.0, abs(t))
+    """Whether the time t (a number or an array) is a multiple of step within rounding."""
+    return np.abs(t - np.round(t / step) * step) <= 1e-9 * np.maximum(1.0, np.abs(t))
 
 
 def _checked_inputs(values, input_names, t):

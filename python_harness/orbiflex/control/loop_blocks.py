@@ -235,8 +235,8 @@ class ControllerFmu(Block):
                 raise SimulationError(f"connection: {self.name}.{out} drives {dest!r}, which is not an input of "
                                       f"{plant.path.name}{_suggest(dest, plant_inputs)}")
         self.writes = list(self.output_map.values())
-        self._set_inputs = self.fmu.writer([self.fmu.vr(n) for n in inputs])
-        self._get_outputs = self.fmu.reader([self.fmu.vr(n) for n in self.output_map])
+        self._inputs = self.fmu.values([self.fmu.vr(n) for n in inputs])
+        self._outputs = self.fmu.values([self.fmu.vr(n) for n in self.output_map])
         self.nx = self.fmu.nx
         if self.nx and self.sample_time is not None:
             raise SimulationError(f"{self.name} has {self.nx} continuous states: couple it continuously "
@@ -248,18 +248,25 @@ class ControllerFmu(Block):
         return self.fmu.x0.copy()
 
     def _at(self, t, xc, y):
-        self._set_inputs(y)
+        self._set(y)
         self.fmu.set_state(xc, t=t)
+
+    def _set(self, y):
+        self._inputs.values[:] = y
+        self._inputs.set()
 
     def outputs(self, t, xc, y):
         self._at(t, xc, y)
-        return self._get_outputs()
+        self._outputs.get()
+        return self._outputs.values.copy()
 
     def respond(self, y):
         """Co-Simulation (bound to a :class:`orbiflex.fmu.slave.Slave`): the outputs, in ``writes``
-        order, for the plant values y at the instance's current time and states."""
-        self._set_inputs(y)
-        return self._get_outputs()
+        order, for the plant values y at the instance's current time and states; the block's own
+        array, overwritten by the next call."""
+        self._set(y)
+        self._outputs.get()
+        return self._outputs.values
 
     def derivatives(self, t, xc, y):
         self._at(t, xc, y)

@@ -132,29 +132,28 @@ class FmuInstance:
                                       + ("; ".join(self._messages) or f"{name} failed with status {status}"))
         return call
 
+    def values(self, refs):
+        """The real variables ``refs`` (value references) with their values in one array made once
+        (:class:`RealValues`): for a loop that exchanges the same variables every step."""
+        return RealValues(refs, self._c_function("fmi2GetReal"), self._c_function("fmi2SetReal"))
+
     def reader(self, refs):
-        """A function of no argument returning the real variables ``refs`` (value references) as an
-        array: the ctypes arrays are made once, for a loop that reads the same values every step."""
-        n = len(refs)
-        vr, value = (fmi2ValueReference * n)(*refs), (fmi2Real * n)()
-        values, get = np.frombuffer(value, dtype=float, count=n), self._c_function("fmi2GetReal")
+        """A function of no argument returning the real variables ``refs`` (value references) as a
+        new array (:meth:`values`)."""
+        exchange = self.values(refs)
 
         def read():
-            if n:
-                get(vr, n, value)
-            return values.copy()
+            exchange.get()
+            return exchange.values.copy()
         return read
 
     def writer(self, refs):
-        """A function setting the real variables ``refs`` (value references) from a sequence, as :meth:`reader`."""
-        n = len(refs)
-        vr, value = (fmi2ValueReference * n)(*refs), (fmi2Real * n)()
-        values, set_real = np.frombuffer(value, dtype=float, count=n), self._c_function("fmi2SetReal")
+        """A function setting the real variables ``refs`` (value references) from a sequence (:meth:`values`)."""
+        exchange = self.values(refs)
 
         def write(new):
-            if n:
-                values[:] = new
-                set_real(vr, n, value)
+            exchange.values[:] = new
+            exchange.set()
         return write
 
     def close(self):
@@ -174,6 +173,28 @@ class FmuInstance:
 
     def __exit__(self, *exc):
         self.close()
+
+
+class RealValues:
+    """Real variables of one instance, by value reference, and an array of their values made once.
+
+    :meth:`get` fills :attr:`values` (a NumPy view of the ctypes array fmi2GetReal writes) from
+    the FMU; :meth:`set` gives the FMU the values in :attr:`values`. Neither allocates.
+    """
+
+    def __init__(self, refs, get_real, set_real):
+        n = len(refs)
+        self._n, self._refs, self._buffer = n, (fmi2ValueReference * n)(*refs), (fmi2Real * n)()
+        self._get_real, self._set_real = get_real, set_real
+        self.values = np.frombuffer(self._buffer, dtype=float, count=n)
+
+    def get(self):
+        if self._n:
+            self._get_real(self._refs, self._n, self._buffer)
+
+    def set(self):
+        if self._n:
+            self._set_real(self._refs, self._n, self._buffer)
 
 
 class PlantFunction(FmuInstance):
