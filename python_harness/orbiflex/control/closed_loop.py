@@ -236,7 +236,7 @@ def simulate_cosimulation_loop(fmu_path, controllers, *, t_end, rtol=1e-10, para
             states[k], outputs[k] = values[:nx], values[nx:nx + nr]
             for block, y, slots in due:
                 out = block.respond(values[y])
-                if not np.isfinite(out).all():
+                if not all(map(math.isfinite, out.tolist())):   # (np.isfinite: 5 times the time on 3 values)
                     raise SimulationError(f"{block.name} returned non-finite outputs {out} at t = {t:.6g} s")
                 u.values[slots] = out
                 block.fmu.step_to(t + block.sample_time)

@@ -117,16 +117,21 @@ class FmuInstance:
         return np.array(self._call(self._fmu.getDirectionalDerivative, list(unknowns), list(knowns),
                                    [float(s) for s in seed]))
 
-    def _c_function(self, name):
-        """The FMI function ``name`` called with its arguments after the component, through fmpy's
-        ctypes binding directly (argument types set by fmpy), without fmpy's Python wrapper: for the
-        loops, which call a few functions thousands of times. A status above warning is a
-        SimulationError with the FMU's own message, as :meth:`_call` raises."""
-        function, component = getattr(self._fmu.dll, name), self._fmu.component
+    def _c_function(self, name, *bound, argtypes=None):
+        """The FMI function ``name`` through ctypes directly, without fmpy's Python wrapper, for the
+        loops, which call a few functions thousands of times: a function of the arguments after the
+        component and ``bound`` (given once). ``argtypes``: the ctypes types of the arguments after
+        the component (``c_void_p`` for an array passed by its address, which ctypes converts
+        fastest), else fmpy's. A status above warning is a SimulationError with the FMU's own
+        message, as :meth:`_call` raises."""
+        function = self._fmu.dll[name]   # an object of its own: fmpy's keeps its argument types
+        function.argtypes = (ctypes.c_void_p, *argtypes) if argtypes else getattr(self._fmu.dll, name).argtypes
+        function.restype = ctypes.c_int
+        head = (self._fmu.component, *bound)
 
         def call(*args):
             self._messages.clear()
-            status = function(component, *args)
+            status = function(*head, *args)
             if status > fmi2Warning:
                 raise SimulationError(f"{self.path.name}: "
                                       + ("; ".join(self._messages) or f"{name} failed with status {status}"))
@@ -135,7 +140,7 @@ class FmuInstance:
     def values(self, refs):
         """The real variables ``refs`` (value references) with their values in one array made once
         (:class:`RealValues`): for a loop that exchanges the same variables every step."""
-        return RealValues(refs, self._c_function("fmi2GetReal"), self._c_function("fmi2SetReal"))
+        return RealValues(self, refs)
 
     def reader(self, refs):
         """A function of no argument returning the real variables ``refs`` (value references) as a
@@ -182,19 +187,16 @@ class RealValues:
     the FMU; :meth:`set` gives the FMU the values in :attr:`values`. Neither allocates.
     """
 
-    def __init__(self, refs, get_real, set_real):
+    def __init__(self, instance, refs):
         n = len(refs)
-        self._n, self._refs, self._buffer = n, (fmi2ValueReference * n)(*refs), (fmi2Real * n)()
-        self._get_real, self._set_real = get_real, set_real
-        self.values = np.frombuffer(self._buffer, dtype=float, count=n)
-
-    def get(self):
-        if self._n:
-            self._get_real(self._refs, self._n, self._buffer)
-
-    def set(self):
-        if self._n:
-            self._set_real(self._refs, self._n, self._buffer)
+        self._refs, buffer = (fmi2ValueReference * n)(*refs), (fmi2Real * n)()
+        self.values = np.frombuffer(buffer, dtype=float, count=n)
+        self._buffer = buffer   # the array behind values and the addresses below
+        arrays = (ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p)
+        bound = (ctypes.addressof(self._refs), n, ctypes.addressof(buffer))
+        nothing = lambda: None  # noqa: E731  (no variable: no call)
+        self.get = instance._c_function("fmi2GetReal", *bound, argtypes=arrays) if n else nothing
+        self.set = instance._c_function("fmi2SetReal", *bound, argtypes=arrays) if n else nothing
 
 
 class PlantFunction(FmuInstance):
