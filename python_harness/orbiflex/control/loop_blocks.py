@@ -248,12 +248,9 @@ class ControllerFmu(Block):
         return self.fmu.x0.copy()
 
     def _at(self, t, xc, y):
-        self._set(y)
-        self.fmu.set_state(xc, t=t)
-
-    def _set(self, y):
         self._inputs.values[:] = y
         self._inputs.set()
+        self.fmu.set_state(xc, t=t)
 
     def outputs(self, t, xc, y):
         self._at(t, xc, y)
@@ -264,7 +261,8 @@ class ControllerFmu(Block):
         """Co-Simulation (bound to a :class:`orbiflex.fmu.slave.Slave`): the outputs, in ``writes``
         order, for the plant values y at the instance's current time and states; the block's own
         array, overwritten by the next call."""
-        self._set(y)
+        self._inputs.values[:] = y
+        self._inputs.set()
         self._outputs.get()
         return self._outputs.values
 

@@ -38,9 +38,13 @@ class FmuInstance:
 
     def __init__(self, fmu_path):
         self.path = Path(fmu_path)
-        self.description = read_model_description(str(self.path))
-        self._dir = extract(str(self.path), unzipdir=tempfile.mkdtemp(prefix="orbiflex-"),
-                            include=_needed_by_an_instance)
+        self._dir = Path(tempfile.mkdtemp(prefix="orbiflex-"))
+        try:   # the description from the unpacked file: the archive is read once
+            extract(str(self.path), unzipdir=self._dir, include=_needed_by_an_instance)
+            self.description = read_model_description(self._dir)
+        except BaseException:
+            shutil.rmtree(self._dir, ignore_errors=True)
+            raise
         self.variables = {v.name: v for v in self.description.modelVariables}
         self.input_names = [name for name, v in self.variables.items() if v.causality == "input"]
         self.output_names = [name for name, v in self.variables.items() if v.causality == "output"]
