@@ -77,6 +77,12 @@ if(NOT ORBIFLEX_SANITIZE)   # the sanitizers' runtime must see the FMU's operato
   target_link_options(orbiflex_fmu PRIVATE -static-libstdc++ -static-libgcc -Wl,--no-undefined)
 endif()
 
+# The sampled Co-Simulation loop of the Python harness, in C (master/sampled_loop.cpp): an FMI
+# importer, loaded by python_harness/orbiflex/fmu/master.py; it links nothing of the model.
+add_library(orbiflex_master SHARED master/sampled_loop.cpp)
+target_compile_options(orbiflex_master PRIVATE -Wall -Wextra)
+set_target_properties(orbiflex_master PROPERTIES PREFIX "")
+
 add_executable(orbiflex-describe tools/describe.cpp)
 target_link_libraries(orbiflex-describe PRIVATE orbiflex_components)
 

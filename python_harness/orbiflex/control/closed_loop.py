@@ -25,6 +25,7 @@ from tqdm import tqdm
 
 from ..errors import SimulationError
 from ..fmu.plant import PlantFunction
+from ..fmu.master import SampledLoop
 from ..fmu.slave import Slave
 from .loop_blocks import ControllerFmu, as_block
 
@@ -224,28 +225,20 @@ def simulate_cosimulation_loop(fmu_path, controllers, *, t_end, rtol=1e-10, para
                 if name in owner:
                     raise SimulationError(f"plant input {name} is set by both {owner[name]} and {block.name}")
                 owner[name] = block.name
-        u = plant.values([plant.vr(n) for n in plant.input_names])
         reached = _progress_bar(stack, t_end) if progress else None
-        points, schedule = _schedule(plant, blocks, t_end, record)
-        nx, nr = plant.nx, len(record)
-        times, states = np.array(points), np.empty((len(points), nx))
-        inputs, outputs = np.empty((len(points), len(plant.input_names))), np.empty((len(points), nr))
-        for k, (t, (read, due)) in enumerate(zip(points, schedule)):
-            read.get()   # one fmi2GetReal: the states, the recorded outputs, what the blocks due read
-            values = read.values
-            states[k], outputs[k] = values[:nx], values[nx:nx + nr]
-            for block, y, slots in due:
-                out = block.respond(values[y])
-                if not all(map(math.isfinite, out.tolist())):   # (np.isfinite: 5 times the time on 3 values)
-                    raise SimulationError(f"{block.name} returned non-finite outputs {out} at t = {t:.6g} s")
-                u.values[slots] = out
-                block.fmu.step_to(t + block.sample_time)
-            inputs[k] = u.values
-            if k + 1 < len(points):
-                u.set()
-                plant.step_to(points[k + 1])
-                if reached is not None:
-                    reached(points[k + 1])
+        points, due = _schedule(blocks, t_end)
+        recorded = [plant.vr(n) for n in [*plant.state_names, *record]]
+        loop = SampledLoop(plant, recorded, [(b.name, b.fmu, b.sample_time, [plant.vr(n) for n in b.reads],
+                                              b.input_refs, b.output_refs, [plant.input_names.index(n) for n in b.writes])
+                                             for b in blocks], points, due)
+        chunk = len(points) if reached is None else max(1, len(points) // 256)   # the bar moves between chunks
+        for first in range(0, len(points), chunk):
+            last = min(first + chunk, len(points))
+            loop.run(first, last)
+            if reached is not None:
+                reached(points[last - 1])
+        times, inputs = np.array(points), loop.inputs
+        states, outputs = loop.rows[:, :plant.nx], loop.rows[:, plant.nx:]
         return {
             "time": times,
             "states": {name: states[:, j] for j, name in enumerate(plant.state_names)},
@@ -254,32 +247,18 @@ def simulate_cosimulation_loop(fmu_path, controllers, *, t_end, rtol=1e-10, para
         }
 
 
-def _schedule(plant, blocks, t_end, record):
+def _schedule(blocks, t_end):
     """The communication points of a Co-Simulation loop (0, every block's instants k h in between,
-    merged within rounding, and ``t_end``) and, for each, what happens there: ``(read, due)``,
-    ``read`` the plant values (:meth:`orbiflex.fmu.plant.FmuInstance.values`) of the states, then
-    ``record``, then the reads of the blocks due, and ``due`` those blocks, each with the slice of
-    ``read.values`` it reads and the indices of the plant inputs it writes. A block is due at the
-    points that are multiples of its sample time, except ``t_end`` (and what is within rounding of
-    it). Points with the same blocks due share one ``read``."""
+    merged within rounding, and ``t_end``) and which blocks are due at each (points x blocks,
+    bool): those whose sample time the point is a multiple of, none at ``t_end`` (nor within
+    rounding of it)."""
     instants = [np.arange(math.ceil(t_end / b.sample_time - 1e-9)) * b.sample_time for b in blocks]
     points = [0.0, *_merged_instants(np.concatenate([np.empty(0), *instants]), t_end), t_end]
+    due = np.zeros((len(points), len(blocks)), dtype=bool)
     inner = np.array(points[:-1])
-    due_at = np.empty((len(inner), len(blocks)), dtype=bool)
     for j, block in enumerate(blocks):
-        due_at[:, j] = _is_multiple(inner, block.sample_time) & ~_same_time(inner, t_end)
-    due_at = [tuple(row) for row in due_at.tolist()] + [(False,) * len(blocks)]
-    head = [plant.vr(n) for n in [*plant.state_names, *record]]
-    exchanges = {}
-    for pattern in set(due_at):
-        refs, due = list(head), []
-        for block, is_due in zip(blocks, pattern):
-            if is_due:
-                due.append((block, slice(len(refs), len(refs) + len(block.reads)),
-                            np.array([plant.input_names.index(n) for n in block.writes])))
-                refs += [plant.vr(n) for n in block.reads]
-        exchanges[pattern] = (plant.values(refs), due)
-    return points, [exchanges[pattern] for pattern in due_at]
+        due[:-1, j] = _is_multiple(inner, block.sample_time) & ~_same_time(inner, t_end)
+    return points, due
 
 
 def _progress_bar(stack, t_end):

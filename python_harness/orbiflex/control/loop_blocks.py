@@ -235,8 +235,9 @@ class ControllerFmu(Block):
                 raise SimulationError(f"connection: {self.name}.{out} drives {dest!r}, which is not an input of "
                                       f"{plant.path.name}{_suggest(dest, plant_inputs)}")
         self.writes = list(self.output_map.values())
-        self._inputs = self.fmu.values([self.fmu.vr(n) for n in inputs])
-        self._outputs = self.fmu.values([self.fmu.vr(n) for n in self.output_map])
+        self.input_refs = [self.fmu.vr(n) for n in inputs]                # the Co-Simulation loop's
+        self.output_refs = [self.fmu.vr(n) for n in self.output_map]      # (orbiflex.fmu.master)
+        self._inputs, self._outputs = self.fmu.values(self.input_refs), self.fmu.values(self.output_refs)
         self.nx = self.fmu.nx
         if self.nx and self.sample_time is not None:
             raise SimulationError(f"{self.name} has {self.nx} continuous states: couple it continuously "
@@ -256,15 +257,6 @@ class ControllerFmu(Block):
         self._at(t, xc, y)
         self._outputs.get()
         return self._outputs.values.copy()
-
-    def respond(self, y):
-        """Co-Simulation (bound to a :class:`orbiflex.fmu.slave.Slave`): the outputs, in ``writes``
-        order, for the plant values y at the instance's current time and states; the block's own
-        array, overwritten by the next call."""
-        self._inputs.values[:] = y
-        self._inputs.set()
-        self._outputs.get()
-        return self._outputs.values
 
     def derivatives(self, t, xc, y):
         self._at(t, xc, y)

@@ -137,9 +137,19 @@ class FmuInstance:
             self._messages.clear()
             status = function(*head, *args)
             if status > fmi2Warning:
-                raise SimulationError(f"{self.path.name}: "
-                                      + ("; ".join(self._messages) or f"{name} failed with status {status}"))
+                raise self._failure(name, status)
         return call
+
+    def _failure(self, name, status):
+        """The SimulationError of the FMI function ``name`` having returned ``status`` (above
+        warning): the FMU's messages since they were last cleared."""
+        return SimulationError(f"{self.path.name}: " + ("; ".join(self._messages) or f"{name} failed with status {status}"))
+
+    def _c_pointers(self, *names):
+        """The component and the addresses of the FMI functions ``names`` in the FMU's library, for
+        a master in C (:mod:`orbiflex.fmu.master`)."""
+        return (self._fmu.component, *(ctypes.cast(getattr(self._fmu.dll, name), ctypes.c_void_p).value
+                                       for name in names))
 
     def values(self, refs):
         """The real variables ``refs`` (value references) with their values in one array made once
