@@ -243,3 +243,30 @@ def test_the_cosimulation_loop_refuses_what_it_cannot_run(rigid_insat2, tmp_path
         simulate_closed_loop(fmu, flt_controller(kp=kp, kv=kv), t_end=10.0, method="BDF", interface="cs")
     with pytest.raises(SimulationError, match="interface must be"):
         simulate_closed_loop(fmu, flt_controller(kp=kp, kv=kv), t_end=10.0, interface="ssp")
+
+
+def test_the_cosimulation_loop_reports_failures_as_the_fmus_word_them_and_a_progress_bar_changes_nothing(tmp_path):
+    """The CS loop runs in C (orbiflex.fmu.master, fmu_src/master/sampled_loop.cpp): a step the plant
+    fails and a controller output the controller refuses are SimulationErrors with the FMU's own
+    message; shown with a progress bar (the points run in chunks) the results are the same to the bit."""
+    from orbiflex.control import ControllerFmu
+    from orbiflex.fmu import build_controller_fmu, flt_gains
+
+    plant = fmu_for(CONFIGS / "insat2.yaml", tmp_path)
+    qclc = build_controller_fmu(CONFIGS / "insat2.yaml", "qclc", tmp_path / "qclc.fmu")
+    gains = flt_gains(2 * math.pi / 86164.1, kp_bar=36e4, kv_bar=1.2e3)
+    controller = ControllerFmu(qclc, parameters=gains, sample_time=1.0)
+    with pytest.raises(SimulationError, match=r"\.fmu: fmi2DoStep from t = 0\.000000 s by 1\.000000 s failed.*"
+                                              r"CV_TOO_MUCH_ACC"):
+        simulate_closed_loop(plant, controller, t_end=5.0, rtol=1e-300, interface="cs")
+    overflowing = ControllerFmu(qclc, parameters={**gains, **{f"kp.{a}": 1e308 for a in ANGLES}}, sample_time=1.0)
+    with pytest.raises(SimulationError, match=r"qclc\.fmu: fmi2GetReal: Q_pitch of flt is not finite at t = 0"):
+        simulate_closed_loop(plant, overflowing, t_end=5.0, interface="cs")
+    quiet = simulate_closed_loop(plant, controller, t_end=600.0, rtol=1e-8, record=["flt.M_11"], interface="cs")
+    shown = simulate_closed_loop(plant, controller, t_end=600.0, rtol=1e-8, record=["flt.M_11"], interface="cs",
+                                 progress=True)
+    assert np.array_equal(quiet["time"], shown["time"]) and len(quiet["time"]) == 601
+    for part in ("states", "inputs", "outputs"):
+        for name in quiet[part]:
+            assert np.array_equal(quiet[part][name], shown[part][name]), (part, name)
+    assert np.ptp(quiet["inputs"]["Q_pitch"]) > 0

@@ -241,63 +241,72 @@ def fmpy_seconds_per_rhs(trivial_fmu, *, stop_time, rtol=1e-8):
 def closed_loop_against_open_loop(config, *, orbits=0.05, sample_time=1.0, rtol=1e-8, directory, repeats=5):
     """The plant of ``config`` under its qclc controller FMU, sampled every ``sample_time`` s through
     the Co-Simulation interface, against the plant alone over the same communication points: free
-    (no torque) and driven by the torques the loop applied (the same integration work, no loop).
+    (no torque) and driven by the torques the loop applied (the same integration work, no loop),
+    each stepped from Python (fmi2SetReal, fmi2DoStep per point), and free through the loop's own
+    master in C (:class:`orbiflex.fmu.master.SampledLoop` with no controller).
 
-    Each of ``repeats`` rounds runs the three one after the other, then opens and closes the FMU
+    Each of ``repeats`` rounds runs the four one after the other, then opens and closes the FMU
     instances each holds (unzip, model description, fmi2Instantiate ... fmi2FreeInstance, removal:
-    the closed loop's plant and controller, the open runs' plant), a cost fixed per run, not per
-    simulated time. Returns ``{"closed": s, "free": s, "replayed": s, "instances closed": s,
-    "instances open": s, "t_end": s}``, medians of the CPU times (this process's: the FMUs run in
-    it; wall time on a shared machine is the load's), and ``"closed / free"``, ``"closed / replayed"``
-    and the same ``"... per simulated time"`` (the instances' cost taken off each run), medians
-    of the ratios within the rounds.
+    the closed loop's plant and controller, an open run's plant), a cost fixed per run, not per
+    simulated time. Returns ``{"closed": s, "free": s, "replayed": s, "free in C": s, "instances
+    closed": s, "instances open": s, "t_end": s}``, medians of the CPU times (this process's: the
+    FMUs run in it; wall time on a shared machine is the load's), and ``"closed / RUN"`` and
+    ``"closed / RUN per simulated time"`` (the instances' cost taken off both), medians of the
+    ratios within the rounds.
     """
     from .control import ControllerFmu
     from .control.closed_loop import simulate_cosimulation_loop
     from .fmu import build_controller_fmu, flt_gains
+    from .fmu.master import SampledLoop
     from .fmu.slave import Slave
 
     plant = build_fmu(config, directory / f"{config.stem}.fmu")
     controller = build_controller_fmu(config, "qclc", directory / f"{config.stem}_qclc.fmu")
     period = float(read_model_description(str(plant)).defaultExperiment.stopTime)
-    t_end = orbits * period
     gains = flt_gains(2 * np.pi / period, kp_bar=36e4, kv_bar=1.2e3)
+    loop = {}
 
-    def cpu(run):
-        start = time.process_time()
-        run()
-        return time.process_time() - start
-
-    def loop():
-        result.update(simulate_cosimulation_loop(plant, [ControllerFmu(controller, parameters=gains,
-                                                                       sample_time=sample_time)], t_end=t_end, rtol=rtol))
+    def closed():
+        loop.update(simulate_cosimulation_loop(plant, [ControllerFmu(controller, parameters=gains,
+                                                                     sample_time=sample_time)],
+                                               t_end=orbits * period, rtol=rtol))
 
     def open_run(inputs):
         with Slave(plant, tolerance=rtol) as slave:
-            write = slave.writer([slave.vr(n) for n in result["inputs"]])
-            for t, u in zip(result["time"][1:], inputs):
+            write = slave.writer([slave.vr(n) for n in loop["inputs"]])
+            for t, u in zip(loop["time"][1:], inputs):
                 write(u)
                 slave.step_to(t)
+
+    def free_in_c():
+        points = loop["time"]
+        with Slave(plant, tolerance=rtol) as slave:
+            SampledLoop(slave, [], [], points, np.zeros((len(points), 0), dtype=bool)).run(0, len(points))
+
+    def cpu(run, *args):
+        start = time.process_time()
+        run(*args)
+        return time.process_time() - start
 
     def instances(*opened):
         for instance in [open_one() for open_one in opened]:
             instance.close()
 
-    rounds, result = [], {}
+    rounds = []
     for _ in range(repeats):
-        row = {"closed": cpu(loop)}
-        torques = np.column_stack(list(result["inputs"].values()))
-        row["free"] = cpu(lambda: open_run(np.zeros_like(torques)))
-        row["replayed"] = cpu(lambda: open_run(torques))
-        row["instances closed"] = cpu(lambda: instances(lambda: Slave(plant, tolerance=rtol),
-                                                        lambda: Slave(controller, parameters=gains)))
-        row["instances open"] = cpu(lambda: instances(lambda: Slave(plant, tolerance=rtol)))
-        for label in ("free", "replayed"):
+        row = {"closed": cpu(closed)}
+        torques = np.column_stack(list(loop["inputs"].values()))
+        row.update({"free": cpu(open_run, np.zeros_like(torques)), "replayed": cpu(open_run, torques),
+                    "free in C": cpu(free_in_c)})
+        row["instances closed"] = cpu(instances, lambda: Slave(plant, tolerance=rtol),
+                                      lambda: Slave(controller, parameters=gains))
+        row["instances open"] = cpu(instances, lambda: Slave(plant, tolerance=rtol))
+        for label in ("free", "replayed", "free in C"):
             row[f"closed / {label}"] = row["closed"] / row[label]
             row[f"closed / {label} per simulated time"] = ((row["closed"] - row["instances closed"])
                                                            / (row[label] - row["instances open"]))
         rounds.append(row)
-    return {"t_end": t_end, **{key: statistics.median(row[key] for row in rounds) for key in rounds[0]}}
+    return {"t_end": orbits * period, **{key: statistics.median(row[key] for row in rounds) for key in rounds[0]}}
 
 
 def control_command_seconds(config, *, orbits=0.05, sample_time=1.0):
@@ -496,14 +505,16 @@ def main(argv=None):
         if insat2.exists() and not args.no_loop:
             loop = closed_loop_against_open_loop(insat2, directory=tmp, repeats=args.repeats)
             print(f"insat2 + qclc FMU sampled every 1 s through CS, {loop['t_end']:.0f} s: closed loop "
-                  f"{loop['closed']:.3f} s CPU; the plant alone over the same steps: free {loop['free']:.3f} s "
-                  f"(closed / free {loop['closed / free']:.2f}), driven by the loop's torques "
-                  f"{loop['replayed']:.3f} s (closed / driven {loop['closed / replayed']:.2f})")
+                  f"{loop['closed']:.3f} s CPU; the plant alone over the same steps from Python: free "
+                  f"{loop['free']:.3f} s (closed / free {loop['closed / free']:.2f}), driven by the loop's torques "
+                  f"{loop['replayed']:.3f} s (closed / driven {loop['closed / replayed']:.2f}); free through the "
+                  f"loop's master in C {loop['free in C']:.3f} s (closed / free {loop['closed / free in C']:.2f})")
             print(f"{'':<16}of which the FMU instances (unzip, model description, instantiation, removal; fixed "
                   f"per run): closed {loop['instances closed']:.3f} s (plant and controller), open "
                   f"{loop['instances open']:.3f} s; without them, per simulated time: closed / free "
                   f"{loop['closed / free per simulated time']:.2f}, closed / driven "
-                  f"{loop['closed / replayed per simulated time']:.2f}   [medians of {args.repeats} rounds]")
+                  f"{loop['closed / replayed per simulated time']:.2f}, closed / free in C "
+                  f"{loop['closed / free in C per simulated time']:.2f}   [medians of {args.repeats} rounds]")
             for label, wall in control_command_seconds(insat2).items():
                 print(f"orbiflex control configs/insat2.yaml --controller qclc --orbits 0.05, {label}: {wall:.2f} s")
         if insat2.exists() and not args.no_sweep:
