@@ -85,8 +85,8 @@ int orbiflex_run_loop(OrbiflexLoop* loop, std::size_t first, std::size_t last, O
     };
     const double t = loop->points[k];
     int s = 0;
-    if (loop->nRecorded > 0 &&
-        (s = plant.getReal(plant.component, loop->recorded, loop->nRecorded, loop->rows + k * loop->nRecorded)) > kWarning)
+    double* row = loop->rows + k * loop->nRecorded;
+    if (loop->nRecorded > 0 && (s = plant.getReal(plant.component, loop->recorded, loop->nRecorded, row)) > kWarning)
       return failed(-1, kReadRecorded, s);
     for (std::size_t j = 0; j < loop->nBlocks; ++j) {
       if (!loop->due[k * loop->nBlocks + j]) continue;

@@ -228,9 +228,9 @@ def simulate_cosimulation_loop(fmu_path, controllers, *, t_end, rtol=1e-10, para
         reached = _progress_bar(stack, t_end) if progress else None
         points, due = _schedule(blocks, t_end)
         recorded = [plant.vr(n) for n in [*plant.state_names, *record]]
-        loop = SampledLoop(plant, recorded, [(b.name, b.fmu, b.sample_time, [plant.vr(n) for n in b.reads],
-                                              b.input_refs, b.output_refs, [plant.input_names.index(n) for n in b.writes])
-                                             for b in blocks], points, due)
+        wiring = [(b.name, b.fmu, b.sample_time, [plant.vr(n) for n in b.reads], b.input_refs, b.output_refs,
+                   [plant.input_names.index(n) for n in b.writes]) for b in blocks]
+        loop = SampledLoop(plant, recorded, wiring, points, due)
         chunk = len(points) if reached is None else max(1, len(points) // 256)   # the bar moves between chunks
         for first in range(0, len(points), chunk):
             last = min(first + chunk, len(points))

@@ -237,7 +237,7 @@ class ControllerFmu(Block):
         self.writes = list(self.output_map.values())
         self.input_refs = [self.fmu.vr(n) for n in inputs]                # the Co-Simulation loop's
         self.output_refs = [self.fmu.vr(n) for n in self.output_map]      # (orbiflex.fmu.master)
-        self._inputs, self._outputs = self.fmu.values(self.input_refs), self.fmu.values(self.output_refs)
+        self._set_inputs, self._get_outputs = self.fmu.writer(self.input_refs), self.fmu.reader(self.output_refs)
         self.nx = self.fmu.nx
         if self.nx and self.sample_time is not None:
             raise SimulationError(f"{self.name} has {self.nx} continuous states: couple it continuously "
@@ -249,14 +249,12 @@ class ControllerFmu(Block):
         return self.fmu.x0.copy()
 
     def _at(self, t, xc, y):
-        self._inputs.values[:] = y
-        self._inputs.set()
+        self._set_inputs(y)
         self.fmu.set_state(xc, t=t)
 
     def outputs(self, t, xc, y):
         self._at(t, xc, y)
-        self._outputs.get()
-        return self._outputs.values.copy()
+        return self._get_outputs()
 
     def derivatives(self, t, xc, y):
         self._at(t, xc, y)

@@ -119,6 +119,8 @@ class SampledLoop:
         if failed:
             function, on_plant = _CALLS[failure.call]
             if function is None:
-                raise SimulationError(f"{self._names[failure.block]} returned non-finite outputs "
-                                      f"{self._outputs[failure.block].copy()} at t = {self._points[failure.point]:.6g} s")
-            raise (self._plant if on_plant else self._slaves[failure.block])._failure(function, failure.status)
+                out, t = self._outputs[failure.block].copy(), self._points[failure.point]
+                name = self._names[failure.block]
+                raise SimulationError(f"{name} returned non-finite outputs {out} at t = {t:.6g} s")
+            instance = self._plant if on_plant else self._slaves[failure.block]
+            raise instance._failure(function, failure.status)

@@ -143,7 +143,8 @@ class FmuInstance:
     def _failure(self, name, status):
         """The SimulationError of the FMI function ``name`` having returned ``status`` (above
         warning): the FMU's messages since they were last cleared."""
-        return SimulationError(f"{self.path.name}: " + ("; ".join(self._messages) or f"{name} failed with status {status}"))
+        detail = "; ".join(self._messages) or f"{name} failed with status {status}"
+        return SimulationError(f"{self.path.name}: {detail}")
 
     def _c_pointers(self, *names):
         """The component and the addresses of the FMI functions ``names`` in the FMU's library, for
