@@ -231,7 +231,8 @@ def simulate_cosimulation_loop(fmu_path, controllers, *, t_end, rtol=1e-10, para
         wiring = [(b.name, b.fmu, b.sample_time, [plant.vr(n) for n in b.reads], b.input_refs, b.output_refs,
                    [plant.input_names.index(n) for n in b.writes]) for b in blocks]
         loop = SampledLoop(plant, recorded, wiring, points, due)
-        chunk = len(points) if reached is None else max(1, len(points) // 256)   # the bar moves between chunks
+        # in chunks: an interrupt (Ctrl-C) takes effect between two, and the progress bar moves
+        chunk = 1024 if reached is None else max(1, min(1024, len(points) // 256))
         for first in range(0, len(points), chunk):
             last = min(first + chunk, len(points))
             loop.run(first, last)
