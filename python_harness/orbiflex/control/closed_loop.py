@@ -25,6 +25,7 @@ from tqdm import tqdm
 
 from ..errors import SimulationError
 from ..fmu.plant import PlantFunction
+from ..fmu.master import SampledLoop
 from ..fmu.slave import Slave
 from .loop_blocks import ControllerFmu, as_block
 
@@ -224,43 +225,41 @@ def simulate_cosimulation_loop(fmu_path, controllers, *, t_end, rtol=1e-10, para
                 if name in owner:
                     raise SimulationError(f"plant input {name} is set by both {owner[name]} and {block.name}")
                 owner[name] = block.name
-        read_plant = {block: plant.reader([plant.vr(n) for n in block.reads]) for block in blocks}
-        input_slots = {block: np.array([plant.input_names.index(n) for n in block.writes]) for block in blocks}
-        write_inputs = plant.writer([plant.vr(n) for n in plant.input_names])
-        read_states = plant.reader([plant.vr(n) for n in plant.state_names])
-        read_record = plant.reader([plant.vr(n) for n in record])
         reached = _progress_bar(stack, t_end) if progress else None
-        instants = {b: [k * b.sample_time for k in range(int(math.ceil(t_end / b.sample_time - 1e-9)))]
-                    for b in blocks}
-        points = _merged_instants([t for ts in instants.values() for t in ts], t_end)
-        points = [0.0, *points, t_end]
-        u = np.zeros(len(plant.input_names))
-        times, states, inputs, outputs = [], [], [], []
-        for k, t in enumerate(points):
-            for block in blocks:
-                if not _is_multiple(t, block.sample_time) or _same_time(t, t_end):
-                    continue
-                out = block.respond(read_plant[block]())
-                if not np.isfinite(out).all():
-                    raise SimulationError(f"{block.name} returned non-finite outputs {out} at t = {t:.6g} s")
-                u[input_slots[block]] = out
-                block.fmu.step_to(t + block.sample_time)
-            times.append(t)
-            states.append(read_states())
-            inputs.append(u.copy())
-            outputs.append(read_record())
-            if k + 1 < len(points):
-                write_inputs(u)
-                plant.step_to(points[k + 1])
-                if reached is not None:
-                    reached(points[k + 1])
-        states, inputs, outputs = np.array(states), np.array(inputs), np.array(outputs)
+        points, due = _schedule(blocks, t_end)
+        recorded = [plant.vr(n) for n in [*plant.state_names, *record]]
+        wiring = [(b.name, b.fmu, b.sample_time, [plant.vr(n) for n in b.reads], b.input_refs, b.output_refs,
+                   [plant.input_names.index(n) for n in b.writes]) for b in blocks]
+        loop = SampledLoop(plant, recorded, wiring, points, due)
+        # in chunks: an interrupt (Ctrl-C) takes effect between two, and the progress bar moves
+        chunk = 1024 if reached is None else max(1, min(1024, len(points) // 256))
+        for first in range(0, len(points), chunk):
+            last = min(first + chunk, len(points))
+            loop.run(first, last)
+            if reached is not None:
+                reached(points[last - 1])
+        times, inputs = np.array(points), loop.inputs
+        states, outputs = loop.rows[:, :plant.nx], loop.rows[:, plant.nx:]
         return {
-            "time": np.array(times),
+            "time": times,
             "states": {name: states[:, j] for j, name in enumerate(plant.state_names)},
             "inputs": {name: inputs[:, j] for j, name in enumerate(plant.input_names)},
             "outputs": {name: outputs[:, j] for j, name in enumerate(record)},
         }
+
+
+def _schedule(blocks, t_end):
+    """The communication points of a Co-Simulation loop (0, every block's instants k h in between,
+    merged within rounding, and ``t_end``) and which blocks are due at each (points x blocks,
+    bool): those whose sample time the point is a multiple of, none at ``t_end`` (nor within
+    rounding of it)."""
+    instants = [np.arange(math.ceil(t_end / b.sample_time - 1e-9)) * b.sample_time for b in blocks]
+    points = [0.0, *_merged_instants(np.concatenate([np.empty(0), *instants]), t_end), t_end]
+    due = np.zeros((len(points), len(blocks)), dtype=bool)
+    inner = np.array(points[:-1])
+    for j, block in enumerate(blocks):
+        due[:-1, j] = _is_multiple(inner, block.sample_time) & ~_same_time(inner, t_end)
+    return points, due
 
 
 def _progress_bar(stack, t_end):
@@ -387,15 +386,21 @@ class _Loop:
 
 
 def _same_time(a, b):
-    return abs(a - b) <= 1e-9 * max(1.0, abs(a), abs(b))
+    """Whether the times a and b (numbers or arrays) are the same instant within rounding."""
+    return np.abs(a - b) <= 1e-9 * np.maximum(1.0, np.maximum(np.abs(a), np.abs(b)))
 
 
 def _merged_instants(instants, t_end):
-    """Sorted instants in (0, t_end), those within rounding of each other merged into one."""
+    """Sorted instants in (0, t_end), a list, those within rounding of each other (and of t_end)
+    merged into the first."""
+    t = np.unique(np.asarray(instants, dtype=float))   # sorted, each value once
+    t = t[(t > 0) & (t < t_end) & ~_same_time(t, t_end)].tolist()
+    if not np.any(_same_time(np.array(t[1:]), np.array(t[:-1]))):
+        return t
     merged = []
-    for t in sorted(instants):
-        if 0 < t < t_end and not _same_time(t, t_end) and not (merged and _same_time(t, merged[-1])):
-            merged.append(t)
+    for instant in t:
+        if not (merged and _same_time(instant, merged[-1])):
+            merged.append(instant)
     return merged
 
 
@@ -411,8 +416,8 @@ def _refuse_algebraic_loops(plant, reads):
 
 
 def _is_multiple(t, step):
-    k = round(t / step)
-    return abs(t - k * step) <= 1e-9 * max(1.0, abs(t))
+    """Whether the time t (a number or an array) is a multiple of step within rounding."""
+    return np.abs(t - np.round(t / step) * step) <= 1e-9 * np.maximum(1.0, np.abs(t))
 
 
 def _checked_inputs(values, input_names, t):

@@ -235,8 +235,9 @@ class ControllerFmu(Block):
                 raise SimulationError(f"connection: {self.name}.{out} drives {dest!r}, which is not an input of "
                                       f"{plant.path.name}{_suggest(dest, plant_inputs)}")
         self.writes = list(self.output_map.values())
-        self._set_inputs = self.fmu.writer([self.fmu.vr(n) for n in inputs])
-        self._get_outputs = self.fmu.reader([self.fmu.vr(n) for n in self.output_map])
+        self.input_refs = [self.fmu.vr(n) for n in inputs]                # the Co-Simulation loop's
+        self.output_refs = [self.fmu.vr(n) for n in self.output_map]      # (orbiflex.fmu.master)
+        self._set_inputs, self._get_outputs = self.fmu.writer(self.input_refs), self.fmu.reader(self.output_refs)
         self.nx = self.fmu.nx
         if self.nx and self.sample_time is not None:
             raise SimulationError(f"{self.name} has {self.nx} continuous states: couple it continuously "
@@ -253,12 +254,6 @@ class ControllerFmu(Block):
 
     def outputs(self, t, xc, y):
         self._at(t, xc, y)
-        return self._get_outputs()
-
-    def respond(self, y):
-        """Co-Simulation (bound to a :class:`orbiflex.fmu.slave.Slave`): the outputs, in ``writes``
-        order, for the plant values y at the instance's current time and states."""
-        self._set_inputs(y)
         return self._get_outputs()
 
     def derivatives(self, t, xc, y):

@@ -38,9 +38,13 @@ class FmuInstance:
 
     def __init__(self, fmu_path):
         self.path = Path(fmu_path)
-        self.description = read_model_description(str(self.path))
-        self._dir = extract(str(self.path), unzipdir=tempfile.mkdtemp(prefix="orbiflex-"),
-                            include=_needed_by_an_instance)
+        self._dir = Path(tempfile.mkdtemp(prefix="orbiflex-"))
+        try:   # the description from the unpacked file: the archive is read once
+            extract(str(self.path), unzipdir=self._dir, include=_needed_by_an_instance)
+            self.description = read_model_description(self._dir)
+        except BaseException:
+            shutil.rmtree(self._dir, ignore_errors=True)
+            raise
         self.variables = {v.name: v for v in self.description.modelVariables}
         self.input_names = [name for name, v in self.variables.items() if v.causality == "input"]
         self.output_names = [name for name, v in self.variables.items() if v.causality == "output"]
@@ -117,44 +121,59 @@ class FmuInstance:
         return np.array(self._call(self._fmu.getDirectionalDerivative, list(unknowns), list(knowns),
                                    [float(s) for s in seed]))
 
-    def _c_function(self, name):
-        """The FMI function ``name`` called with its arguments after the component, through fmpy's
-        ctypes binding directly (argument types set by fmpy), without fmpy's Python wrapper: for the
-        loops, which call a few functions thousands of times. A status above warning is a
-        SimulationError with the FMU's own message, as :meth:`_call` raises."""
-        function, component = getattr(self._fmu.dll, name), self._fmu.component
+    def _c_function(self, name, *bound, argtypes=None):
+        """The FMI function ``name`` through ctypes directly, without fmpy's Python wrapper, for the
+        loops, which call a few functions thousands of times: a function of the arguments after the
+        component and ``bound`` (given once). ``argtypes``: the ctypes types of the arguments after
+        the component (``c_void_p`` for an array passed by its address, which ctypes converts
+        fastest), else fmpy's. A status above warning is a SimulationError with the FMU's own
+        message, as :meth:`_call` raises."""
+        function = self._fmu.dll[name]   # an object of its own: fmpy's keeps its argument types
+        function.argtypes = (ctypes.c_void_p, *argtypes) if argtypes else getattr(self._fmu.dll, name).argtypes
+        function.restype = ctypes.c_int
+        head = (self._fmu.component, *bound)
 
         def call(*args):
             self._messages.clear()
-            status = function(component, *args)
+            status = function(*head, *args)
             if status > fmi2Warning:
-                raise SimulationError(f"{self.path.name}: "
-                                      + ("; ".join(self._messages) or f"{name} failed with status {status}"))
+                raise self._failure(name, status)
         return call
 
+    def _failure(self, name, status):
+        """The SimulationError of the FMI function ``name`` having returned ``status`` (above
+        warning): the FMU's messages since they were last cleared."""
+        detail = "; ".join(self._messages) or f"{name} failed with status {status}"
+        return SimulationError(f"{self.path.name}: {detail}")
+
+    def _c_pointers(self, *names):
+        """The component and the addresses of the FMI functions ``names`` in the FMU's library, for
+        a master in C (:mod:`orbiflex.fmu.master`)."""
+        return (self._fmu.component, *(ctypes.cast(getattr(self._fmu.dll, name), ctypes.c_void_p).value
+                                       for name in names))
+
+    def values(self, refs):
+        """The real variables ``refs`` (value references) with their values in one array made once
+        (:class:`RealValues`): for a loop that exchanges the same variables every step."""
+        return RealValues(self, refs)
+
     def reader(self, refs):
-        """A function of no argument returning the real variables ``refs`` (value references) as an
-        array: the ctypes arrays are made once, for a loop that reads the same values every step."""
-        n = len(refs)
-        vr, value = (fmi2ValueReference * n)(*refs), (fmi2Real * n)()
-        values, get = np.frombuffer(value, dtype=float, count=n), self._c_function("fmi2GetReal")
+        """A function of no argument returning the real variables ``refs`` (value references) as a
+        new array (:meth:`values`)."""
+        exchange = self.values(refs)
 
         def read():
-            if n:
-                get(vr, n, value)
-            return values.copy()
+            exchange.get()
+            return exchange.values.copy()
         return read
 
     def writer(self, refs):
-        """A function setting the real variables ``refs`` (value references) from a sequence, as :meth:`reader`."""
-        n = len(refs)
-        vr, value = (fmi2ValueReference * n)(*refs), (fmi2Real * n)()
-        values, set_real = np.frombuffer(value, dtype=float, count=n), self._c_function("fmi2SetReal")
+        """A function setting the real variables ``refs`` (value references) from a sequence (:meth:`values`)."""
+        exchange = self.values(refs)
 
         def write(new):
-            if n:
-                values[:] = new
-                set_real(vr, n, value)
+            exchange.values[:] = new
+            exchange.set()
         return write
 
     def close(self):
@@ -174,6 +193,25 @@ class FmuInstance:
 
     def __exit__(self, *exc):
         self.close()
+
+
+class RealValues:
+    """Real variables of one instance, by value reference, and an array of their values made once.
+
+    :meth:`get` fills :attr:`values` (a NumPy view of the ctypes array fmi2GetReal writes) from
+    the FMU; :meth:`set` gives the FMU the values in :attr:`values`. Neither allocates.
+    """
+
+    def __init__(self, instance, refs):
+        n = len(refs)
+        self._refs, buffer = (fmi2ValueReference * n)(*refs), (fmi2Real * n)()
+        self.values = np.frombuffer(buffer, dtype=float, count=n)
+        self._buffer = buffer   # the array behind values and the addresses below
+        arrays = (ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p)
+        bound = (ctypes.addressof(self._refs), n, ctypes.addressof(buffer))
+        nothing = lambda: None  # noqa: E731  (no variable: no call)
+        self.get = instance._c_function("fmi2GetReal", *bound, argtypes=arrays) if n else nothing
+        self.set = instance._c_function("fmi2SetReal", *bound, argtypes=arrays) if n else nothing
 
 
 class PlantFunction(FmuInstance):
