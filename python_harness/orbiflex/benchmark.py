@@ -359,17 +359,14 @@ def sweep_points_per_minute(spec, *, directory, workers=(1, 2)):
         The CPU seconds per wall second of the workers add up to the number of workers when
         nothing else wants the cores; those of this process and of the others say who else had them.
     """
-    import logging
-
     import matplotlib.pyplot  # noqa: F401  (imported before the clock starts: the sweep's plot needs it)
-    from dask.distributed import Client, LocalCluster, get_task_stream
+    from dask.distributed import Client, get_task_stream
 
-    from .sweep.codesign import run_sweep
+    from .sweep.codesign import local_cluster, run_sweep
 
     runs = {}
     for n in workers:
-        with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                          silence_logs=logging.CRITICAL) as cluster, Client(cluster) as client:
+        with local_cluster(n) as cluster, Client(cluster) as client:
             client.run(importlib.import_module, "orbiflex.sweep.codesign")
             before, here, busy = client.run(_cpu_seconds), _cpu_seconds(), _busy_cpu_seconds()
             start = time.time()   # the task stream's clock (this machine's)

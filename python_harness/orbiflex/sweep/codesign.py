@@ -673,6 +673,29 @@ def _plan(spec, model_description):
                       tips=tuple(name for name in outputs if name.endswith(TIP_SUFFIXES)), pointing=pointing)
 
 
+#: Dask's settings for the processes of the local cluster. Each worker process samples its own stack
+#: every 10 ms (the profiler), wakes its event loop every 20 ms (the tick) and measures itself every
+#: 100 ms (the nanny's memory monitor) and 500 ms (the system monitor); with as many workers as cores
+#: that time is taken from the other worker's points, and none of it serves a sweep (there is no
+#: dashboard). The benchmark's sweep (16 insat2 points; python -m orbiflex.benchmark), 2 / 1 workers
+#: in two runs each: 1.76x and 1.72x with Dask's defaults, 1.83x and 1.79x with these.
+_QUIET_PROCESSES = {"distributed.worker.profile.enabled": False, "distributed.admin.tick.interval": "1s",
+                    "distributed.worker.memory.monitor-interval": "1s",
+                    "distributed.admin.system-monitor.interval": "2s"}
+
+
+def local_cluster(workers):
+    """A Dask cluster on this machine: ``workers`` worker processes of one thread each, no dashboard,
+    no logs, none of the processes' own monitors that would compete with the points for the cores
+    (:data:`_QUIET_PROCESSES`)."""
+    import dask
+    from dask.distributed import LocalCluster
+
+    with dask.config.set(_QUIET_PROCESSES):
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                            silence_logs=logging.CRITICAL)
+
+
 def _evaluate_with_dask(fmu, plan, points, *, workers, scheduler):
     """Yield the rows of ``points`` as Dask finishes them (a local cluster unless ``scheduler``).
 
@@ -682,13 +705,11 @@ def _evaluate_with_dask(fmu, plan, points, *, workers, scheduler):
     """
     if not points:
         return
-    from dask.distributed import Client, LocalCluster, as_completed
+    from dask.distributed import Client, as_completed
 
     with contextlib.ExitStack() as stack:
         if scheduler is None:
-            cluster = stack.enter_context(LocalCluster(
-                n_workers=workers or os.cpu_count(), threads_per_worker=1, processes=True,
-                dashboard_address=None, silence_logs=logging.CRITICAL))
+            cluster = stack.enter_context(local_cluster(workers or os.cpu_count()))
             client = stack.enter_context(Client(cluster))
         else:
             client = stack.enter_context(Client(scheduler))
