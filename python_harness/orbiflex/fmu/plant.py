@@ -152,15 +152,11 @@ class FmuInstance:
         return (self._fmu.component, *(ctypes.cast(getattr(self._fmu.dll, name), ctypes.c_void_p).value
                                        for name in names))
 
-    def values(self, refs):
-        """The real variables ``refs`` (value references) with their values in one array made once
-        (:class:`RealValues`): for a loop that exchanges the same variables every step."""
-        return RealValues(self, refs)
-
     def reader(self, refs):
         """A function of no argument returning the real variables ``refs`` (value references) as a
-        new array (:meth:`values`)."""
-        exchange = self.values(refs)
+        new array, exchanged through one :class:`RealValues` (for a loop that reads the same
+        variables every step)."""
+        exchange = RealValues(self, refs)
 
         def read():
             exchange.get()
@@ -168,8 +164,8 @@ class FmuInstance:
         return read
 
     def writer(self, refs):
-        """A function setting the real variables ``refs`` (value references) from a sequence (:meth:`values`)."""
-        exchange = self.values(refs)
+        """A function setting the real variables ``refs`` (value references) from a sequence, as :meth:`reader`."""
+        exchange = RealValues(self, refs)
 
         def write(new):
             exchange.values[:] = new
