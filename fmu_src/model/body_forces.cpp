@@ -9,19 +9,19 @@ namespace orbiflex {
 //   [ m E      -[S]x    ∫Phi      ]
 //   [ [S]x      J       ∫u x Phi  ]
 //   [ ∫Phi^T   (.)^T    ∫Phi^T Phi ]
-// Mk holds its columns over zeta_dot (it is symmetric: projectMassMatrix reads its rows
-// over (V, Omega) from them, and applies the rigid 6 x 6 block from m, S and N). Of these,
+// Mk holds its columns over zeta_dot alone, (6 + nz) x nz (it is symmetric: projectMassMatrix
+// reads its rows over (V, Omega) from them, and applies the rigid 6 x 6 block from m, S and N). Of these,
 // ∫Phi and ∫Phi^T Phi are constant unless the body deploys: DataT's constructor writes
 // them (massMatrixConstants), and each evaluation ∫u x Phi.
 template <class S> void massMatrixConstants(const ShapeIntegrals& I, BodyStateT<S>& b) {
   const int nz = static_cast<int>(I.S1.cols());
-  for (int r = 0; r < nz; ++r) b.Mk.template block<3, 1>(0, 6 + r) = I.S1.col(r).template cast<S>();
+  for (int r = 0; r < nz; ++r) b.Mk.template block<3, 1>(0, r) = I.S1.col(r).template cast<S>();
   b.Mk.bottomRightCorner(nz, nz) = I.modalMass.cast<S>();
 }
 
 template <class S> void bodyMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
   if (bm.deploying()) massMatrixConstants(b.integrals, b);
-  for (int r = 0; r < bm.shapeCount(); ++r) b.Mk.template block<3, 1>(3, 6 + r) = b.uCrossPhi[r];  // ∫ u x Phi_r dm
+  for (int r = 0; r < bm.shapeCount(); ++r) b.Mk.template block<3, 1>(3, r) = b.uCrossPhi[r];  // ∫ u x Phi_r dm
 }
 
 namespace {
@@ -56,9 +56,9 @@ template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b)
     auto mj = b.MJ.col(c);
     const Eigen::Matrix<S, 6, 1> rigid = b.JL.col(c).template head<6>();
     rigidMass(m, b.S, J, rigid, mj);
-    for (int i = 6; i < rows; ++i) mj(i) = b.Mk.col(i).template head<6>().dot(rigid);  // Mk is symmetric
+    for (int i = 6; i < rows; ++i) mj(i) = b.Mk.col(i - 6).template head<6>().dot(rigid);  // Mk is symmetric
     if (extra)
-      for (int x = 6 + nk; x < rows; ++x) mj += b.Mk.col(x) * b.JL(x, c);
+      for (int x = 6 + nk; x < rows; ++x) mj += b.Mk.col(x - 6) * b.JL(x, c);
     for (int s = 0; s < nk; ++s) b.MJJ(c, ng + s) = mj(6 + s);
     const Eigen::Matrix<S, 6, 1> mjRigid = mj.template head<6>();
     for (int r = 0; r <= c; ++r) b.MJJ(r, c) = b.JL.col(r).template head<6>().dot(mjRigid);
@@ -67,8 +67,8 @@ template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b)
         for (int x = 6 + nk; x < rows; ++x) b.MJJ(r, c) += b.JL(x, r) * mj(x);
   }
   for (int s = 0; s < nk; ++s) {
-    b.MJ.col(ng + s) = b.Mk.col(6 + s);
-    for (int r = 0; r <= s; ++r) b.MJJ(ng + r, ng + s) = b.Mk(6 + r, 6 + s);
+    b.MJ.col(ng + s) = b.Mk.col(s);
+    for (int r = 0; r <= s; ++r) b.MJJ(ng + r, ng + s) = b.Mk(6 + r, s);
   }
 }
 

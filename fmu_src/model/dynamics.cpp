@@ -33,7 +33,7 @@ template <class S> DataT<S>::DataT(const Model& model)
     }
     if (model.slewColumn(k) >= 0)  // the body turns about its own axis at the slew rate
       b.JL(3 + model.spacecraft().bodies[k].slew.axis, model.activePosition(k, model.slewColumn(k))) = 1.0;
-    b.Mk = MatrixX<S>::Zero(6 + nz, 6 + nz);
+    b.Mk = MatrixX<S>::Zero(6 + nz, nz);
     massMatrixConstants(bm.integrals(), b);
     b.MJ = MatrixX<S>::Zero(6 + nz, na);
     b.MJJ = MatrixX<S>::Zero(na, na);

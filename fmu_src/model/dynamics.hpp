@@ -52,7 +52,7 @@ template <class T> struct BodyStateT {
   // of the body (the others are zero).
   MatrixX<T> JL;            // (6+nz) x na: local partial velocities (V, Omega, zeta_dot)
   Eigen::Matrix<T, 3, Eigen::Dynamic> jointRotation;  // G Theta_p(a) of the joint, parent frame: 3 x n_p
-  MatrixX<T> Mk, MJ;        // body mass matrix (local; its columns over zeta: body_forces.hpp) and Mk * JL
+  MatrixX<T> Mk, MJ;        // body mass matrix (local), its columns over zeta alone (body_forces.cpp), and Mk * JL
   MatrixX<T> MJJ;           // JL^T Mk JL: its upper triangle
   std::vector<int> massIndex;  // where MJJ's upper triangle (column by column) adds in massExt's upper triangle
   VectorX<T> JF;            // JL^T force
