@@ -1,4 +1,4 @@
-"""Every shipped FMU validates and simulates; the Jacobi integral and the
+"""Every shipped FMU simulates an orbit; the Jacobi integral and the
 frozen-orbit energy are conserved (issue: the dynamics core, items 1 and 3)."""
 from __future__ import annotations
 
@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 import yaml
 from fmpy import read_model_description, simulate_fmu
-from fmpy.validation import validate_fmu
 
 from physics import CONFIGS, fmu_for
 
@@ -14,15 +13,16 @@ SHIPPED = sorted(CONFIGS.glob("*.yaml"))
 
 
 @pytest.mark.parametrize("config", SHIPPED, ids=lambda p: p.stem)
-def test_fmu_validates_and_simulates_one_orbit_and_a_fixed_step_minute(config):
+def test_fmu_simulates_one_orbit_and_a_fixed_step_minute(config):
+    """The default experiment (one orbit) to its end as Co-Simulation, in 1000 communication steps of the
+    FMU's own CVODE; Model Exchange over a minute by fmpy's Euler and CVode. (fmpy validates every FMU in
+    test_cosimulation.py. An orbit through fmpy's Model Exchange CVode is step-limited to the fastest
+    mode's period (at most 500 steps per output interval): a geosynchronous day of insat2_fe's 1.9-Hz
+    modes is 162,000 output points and spends minutes in fmpy's own loop.)"""
     fmu = fmu_for(config)
-    assert validate_fmu(str(fmu)) == []
     md = read_model_description(str(fmu))
     period = float(md.defaultExperiment.stopTime)
-    # fmpy caps Model Exchange runs at ~1000 output points unless told the interval:
-    # give it the FMU's recommended one (a period of the fastest mode).
-    interval = float(md.defaultExperiment.stepSize)
-    result = simulate_fmu(str(fmu), fmi_type="ModelExchange", relative_tolerance=1e-8, output_interval=interval,
+    result = simulate_fmu(str(fmu), fmi_type="CoSimulation", relative_tolerance=1e-8, output_interval=period / 1000,
                           output=["pitch", "roll", "yaw", "orbit_count"])
     assert result["time"][-1] == pytest.approx(period)
     assert result["orbit_count"][-1] == pytest.approx(1.0, abs=1e-9)
