@@ -111,12 +111,14 @@ def test_quaternion_states_start_from_the_initial_angles(tmp_path):
 # ---------------------------------------------------------------- trajectories
 
 
-def simulate(fmu, stop_time, outputs, interval, fmi_type="ModelExchange"):
-    """CVODE at rtol 1e-12 (fmpy's for Model Exchange, the FMU's own for Co-Simulation: both BDF, absolute
-    tolerances rtol times the nominals), outputs at most every half of the FMU's step (its fastest mode's period)."""
-    step = float(read_model_description(str(fmu)).defaultExperiment.stepSize)
-    return simulate_fmu(str(fmu), fmi_type=fmi_type, stop_time=stop_time, relative_tolerance=1e-12,
-                        output_interval=min(interval, step / 2), output=list(outputs))
+def simulate(fmu, stop_time, outputs, interval, fmi_type="CoSimulation", rtol=1e-12):
+    """CVODE at `rtol` (the FMU's own for Co-Simulation, fmpy's for Model Exchange: both BDF, absolute
+    tolerances rtol times the nominals), outputs every `interval` s; for Model Exchange at most every half
+    of the FMU's step (its fastest mode's period), as fmpy's CVode takes at most 500 steps per output."""
+    if fmi_type == "ModelExchange":
+        interval = min(interval, float(read_model_description(str(fmu)).defaultExperiment.stepSize) / 2)
+    return simulate_fmu(str(fmu), fmi_type=fmi_type, stop_time=stop_time, relative_tolerance=rtol,
+                        output_interval=interval, output=list(outputs))
 
 
 @pytest.mark.parametrize("config", TREES, ids=lambda p: p.stem)
@@ -142,15 +144,16 @@ def test_fel_tumbles_through_roll_90_for_five_orbits(tmp_path):
     """The FEL rolled at 0.3 deg/s (4.5 orbital rates) from its design attitude: the Euler model stops at
     roll = +-90 deg (E of Eq. 2.2 singular); the quaternion one flies on for five orbits through several
     passes, with its quaternion's norm kept (drift reported). (The default experiment tumbles in pitch: its
-    roll stays far from 90 deg.) The five orbits run as Co-Simulation, in the FMU's own CVODE."""
+    roll stays far from 90 deg.)"""
     start = {"roll_rate": 0.3}
     euler = variant(CONFIGS / "fel.yaml", tmp_path, "rolling", initial=start)
     period = float(load_config(euler)["orbit"]["period"])
-    with pytest.raises(Exception):
-        simulate(fmu_for(euler, tmp_path), 5 * period, ANGLES, period / 2000)
+    with pytest.raises(Exception):   # fmpy's CVode: too many steps (the FMU's own, unlimited, steps on)
+        simulate(fmu_for(euler, tmp_path), 5 * period, ANGLES, period / 2000, fmi_type="ModelExchange")
     fmu = fmu_for(quaternion_variant(CONFIGS / "fel.yaml", tmp_path, initial=start), tmp_path)
+    # rtol 1e-10: 9 passes, drift 9e-14, Jacobi change 1.1e-10, final roll 2e-11 rad from the run at 1e-12
     result = simulate(fmu, 5 * period, [*ANGLES, *QUATERNION, "energy.jacobi", "orbit_count"], period / 2000,
-                      fmi_type="CoSimulation")
+                      rtol=1e-10)
     assert result["orbit_count"][-1] == pytest.approx(5.0, abs=1e-9)
     # |roll| near 90 deg: count the separate passes
     near = np.abs(result["roll"]) > math.radians(85)
@@ -196,7 +199,7 @@ def test_torque_free_axisymmetric_body_precesses_as_the_closed_form(tmp_path):
     path.write_text(yaml.safe_dump(data))
     fmu = fmu_for(path, tmp_path)
     stop = 200.0
-    result = simulate(fmu, stop, [*QUATERNION, *OMEGA], 0.5)
+    result = simulate(fmu, stop, [*QUATERNION, *OMEGA], 0.5, fmi_type="ModelExchange")
     t = result["time"]
     lam = (ia - it) / it * w0[2]
     assert result["omega.x"] == pytest.approx(w0[0] * np.cos(lam * t), abs=1e-10)
