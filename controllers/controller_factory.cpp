@@ -3,13 +3,12 @@
 // "orbital_rate": rad/s, "parameters": {name: start value}, and for pd
 // "inertia": [I_x, I_y, I_z] kg m^2, "bandwidth": rad/s, "torque_max": N m}.
 #include <cmath>
-#include <fstream>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "controller.hpp"
 #include "feedback_linearization.hpp"
 #include "model/constants.hpp"
+#include "model/json_file.hpp"
 #include "model/spacecraft.hpp"
 #include "pd_attitude.hpp"
 
@@ -28,14 +27,7 @@ double positive(const nlohmann::json& j, const std::string& key, const std::stri
 
 std::unique_ptr<Component> makeController(const std::string& directory) {
   const std::string file = directory + "controller.json";
-  std::ifstream in(file);
-  if (!in) throw std::invalid_argument("cannot read " + file);
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(file + ": " + e.what());
-  }
+  const nlohmann::json j = readJsonFile(file);
   const std::string type = j.value("type", "");
   std::unique_ptr<Controller> controller;
   if (type == "flt") {

@@ -37,7 +37,8 @@ add_library(orbiflex_model STATIC
   model/orbit.cpp model/modes.cpp model/spacecraft.cpp model/body.cpp model/consistent_mass.cpp
   model/model.cpp model/kinematics.cpp model/body_forces.cpp model/dynamics.cpp
   model/reduced_dynamics.cpp model/deployment_events.cpp model/variables.cpp model/slew.cpp
-  model/linearization.cpp model/environment.cpp model/tree_solver.cpp model/output_quantities.cpp)
+  model/linearization.cpp model/environment.cpp model/tree_solver.cpp model/output_quantities.cpp
+  model/json_file.cpp)
 target_include_directories(orbiflex_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(orbiflex_model PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(orbiflex_model PRIVATE -Wall -Wextra)

@@ -1,9 +1,9 @@
 #include "fmu_state.hpp"
 
+#include "model/json_file.hpp"
+
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 namespace orbiflex {
@@ -18,12 +18,10 @@ namespace {
 
 // The resource file's JSON re-serialized (keys sorted, no whitespace), or "" when absent.
 std::string normalizedJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return "";
   try {
-    return nlohmann::json::parse(in).dump();
-  } catch (const std::exception&) {
-    return "";  // makeComponent has already refused a malformed file
+    return readJsonFile(path).dump();
+  } catch (const std::invalid_argument&) {
+    return "";  // absent (makeComponent has already refused a malformed file)
   }
 }
 

@@ -1,10 +1,9 @@
 #include "oscillator.hpp"
 
 #include "model/constants.hpp"
+#include "model/json_file.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 namespace orbiflex {
@@ -28,13 +27,7 @@ void HarmonicOscillator::checkParameter(int, double value) const {
 
 std::unique_ptr<Component> makeOscillator(const std::string& directory) {
   const std::string file = directory + "oscillator.json";
-  std::ifstream in(file);
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(file + ": " + e.what());
-  }
+  const nlohmann::json j = readJsonFile(file);
   const double omega = j.value("omega", 0.0);
   if (!(omega > 0) || !std::isfinite(omega)) throw std::invalid_argument(file + ": omega must be a finite number > 0");
   return std::make_unique<HarmonicOscillator>(omega);

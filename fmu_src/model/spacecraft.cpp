@@ -1,8 +1,8 @@
 #include "spacecraft.hpp"
 
+#include "json_file.hpp"
+
 #include <cmath>
-#include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -382,14 +382,7 @@ void Spacecraft::validate() const {
 }
 
 Spacecraft readSpacecraft(const std::string& jsonPath) {
-  std::ifstream in(jsonPath);
-  if (!in) throw std::invalid_argument("cannot open spacecraft description " + jsonPath);
-  json j;
-  try {
-    in >> j;
-  } catch (const json::exception& e) {
-    throw std::invalid_argument(jsonPath + ": malformed JSON: " + e.what());
-  }
+  const json j = readJsonFile(jsonPath);
   try {
     Spacecraft sc;
     sc.name = j.value("name", std::string("spacecraft"));
