@@ -52,16 +52,21 @@ template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b)
   const bool extra = rows > 6 + nk;  // thermal or deployment rows
   const double m = bm.mass();
   const Mat3<S> J = b.N.trace() * Mat3<S>::Identity() - b.N;  // Eq. (2.36)
+  const Vec3<S> first = b.S;  // a copy the stores to MJ cannot alias: it stays in registers
+  using Column6 = Eigen::Map<const Eigen::Matrix<S, 6, 1>>;
+  const S* jl = b.JL.data();
+  const S* mk = b.Mk.data();
+  S* mjj = b.MJJ.data();
   for (int c = 0; c < ng; ++c) {
     auto mj = b.MJ.col(c);
-    const Eigen::Matrix<S, 6, 1> rigid = b.JL.col(c).template head<6>();
-    rigidMass(m, b.S, J, rigid, mj);
-    for (int i = 6; i < rows; ++i) mj(i) = b.Mk.col(i - 6).template head<6>().dot(rigid);  // Mk is symmetric
+    const Eigen::Matrix<S, 6, 1> rigid = Column6(jl + c * rows);
+    rigidMass(m, first, J, rigid, mj);
+    for (int i = 6; i < rows; ++i) mj(i) = Column6(mk + (i - 6) * rows).dot(rigid);  // Mk is symmetric
     if (extra)
       for (int x = 6 + nk; x < rows; ++x) mj += b.Mk.col(x - 6) * b.JL(x, c);
-    for (int s = 0; s < nk; ++s) b.MJJ(c, ng + s) = mj(6 + s);
+    for (int s = 0; s < nk; ++s) mjj[c + (ng + s) * na] = mj(6 + s);
     const Eigen::Matrix<S, 6, 1> mjRigid = mj.template head<6>();
-    for (int r = 0; r <= c; ++r) b.MJJ(r, c) = b.JL.col(r).template head<6>().dot(mjRigid);
+    for (int r = 0; r <= c; ++r) mjj[r + c * na] = Column6(jl + r * rows).dot(mjRigid);
     if (extra)
       for (int r = 0; r <= c; ++r)
         for (int x = 6 + nk; x < rows; ++x) b.MJJ(r, c) += b.JL(x, r) * mj(x);
