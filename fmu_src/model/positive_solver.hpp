@@ -25,10 +25,15 @@ class Cholesky {
     for (Eigen::Index j = 0; j < n; ++j) {
       double* lj = l + j * n;
       for (Eigen::Index i = j; i < n; ++i) lj[i] = a(i, j);
-      // L(j:n, j) -= L(j:n, k) L(j, k) over k < j, four columns k at a time
+      // L(j:n, j) -= L(j:n, k) L(j, k) over k < j, four columns k at a time, the j mod 4 others in one pass
       Eigen::Index k = 0;
       for (; k + 3 < j; k += 4) subtract4(n - j, l + k * n + j, n, lj + j);
-      for (; k < j; ++k) subtract1(n - j, l + k * n + j, lj + j);
+      switch (j - k) {
+        case 3: subtractEach<3>(n - j, l + k * n + j, n, lj + j); break;
+        case 2: subtractEach<2>(n - j, l + k * n + j, n, lj + j); break;
+        case 1: subtractEach<1>(n - j, l + k * n + j, n, lj + j); break;
+        default: break;
+      }
       if (lj[j] <= 0.0) return false;
       lj[j] = std::sqrt(lj[j]);
       const double inverse = 1.0 / lj[j];
@@ -51,11 +56,20 @@ class Cholesky {
   }
 
  private:
-  // y -= x a(0) for the column x of L whose first element is a(0) (the multiplier), m elements;
-  // subtract4: the same for four consecutive columns (stride apart).
-  static void subtract1(Eigen::Index m, const double* __restrict x, double* __restrict y) {
-    const double a = x[0];
-    for (Eigen::Index i = 0; i < m; ++i) y[i] -= x[i] * a;
+  // y -= x_k a_k for each of K consecutive columns x_k of L (stride apart), m elements, each
+  // multiplied by its first element a_k = x_k[0]: K < 4 subtractions in turn, in one pass; subtract4:
+  // four columns at once, their products summed in pairs.
+  template <int K>
+  static void subtractEach(Eigen::Index m, const double* __restrict x, Eigen::Index stride, double* __restrict y) {
+    const double* __restrict x1 = K > 1 ? x + stride : x;  // (only the K columns are addressed)
+    const double* __restrict x2 = K > 2 ? x1 + stride : x;
+    const double a0 = x[0], a1 = x1[0], a2 = x2[0];
+    for (Eigen::Index i = 0; i < m; ++i) {
+      double v = y[i] - x[i] * a0;
+      if constexpr (K > 1) v -= x1[i] * a1;
+      if constexpr (K > 2) v -= x2[i] * a2;
+      y[i] = v;
+    }
   }
   static void subtract4(Eigen::Index m, const double* __restrict x, Eigen::Index stride, double* __restrict y) {
     const double* __restrict x1 = x + stride;
