@@ -126,9 +126,10 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     d.configurationRate.tail(n - 3) = qd.tail(n - 3);
   } else {
     d.configurationRate = qd;
-    d.attitudeMatrix = attitudeMatrix(q(0), q(1), q(2));
-    d.E = eulerRateMatrix(q(1), q(2));
-    d.Edot = eulerRateMatrixDot(q(1), q(2), qd(1), qd(2));
+    const AttitudeTrig<S> trig(q(0), q(1), q(2));
+    d.attitudeMatrix = attitudeMatrix(trig);
+    d.E = eulerRateMatrix(trig);
+    d.Edot = eulerRateMatrixDot(trig, qd(1), qd(2));
   }
   d.sun = d.attitudeMatrix.transpose() * d.sunOrbit;
   frameKinematics(model, d, q, qd);

@@ -10,24 +10,32 @@ namespace orbiflex {
 template <class S> using Vec3 = Eigen::Matrix<S, 3, 1>;
 template <class S> using Mat3 = Eigen::Matrix<S, 3, 3>;
 
-template <class S> Mat3<S> rotX(const S& a) {
-  using std::cos; using std::sin;
-  const S c = cos(a), s = sin(a);
+// Elementary rotations from the cosine and sine of the angle, or from the angle.
+template <class S> Mat3<S> rotX(const S& c, const S& s) {
   Mat3<S> r; r << S(1), S(0), S(0), S(0), c, -s, S(0), s, c;
   return r;
 }
-template <class S> Mat3<S> rotY(const S& a) {
-  using std::cos; using std::sin;
-  const S c = cos(a), s = sin(a);
+template <class S> Mat3<S> rotY(const S& c, const S& s) {
   Mat3<S> r; r << c, S(0), s, S(0), S(1), S(0), -s, S(0), c;
   return r;
 }
-template <class S> Mat3<S> rotZ(const S& a) {
-  using std::cos; using std::sin;
-  const S c = cos(a), s = sin(a);
+template <class S> Mat3<S> rotZ(const S& c, const S& s) {
   Mat3<S> r; r << c, -s, S(0), s, c, S(0), S(0), S(0), S(1);
   return r;
 }
+template <class S> Mat3<S> rotX(const S& a) { using std::cos; using std::sin; return rotX(S(cos(a)), S(sin(a))); }
+template <class S> Mat3<S> rotY(const S& a) { using std::cos; using std::sin; return rotY(S(cos(a)), S(sin(a))); }
+template <class S> Mat3<S> rotZ(const S& a) { using std::cos; using std::sin; return rotZ(S(cos(a)), S(sin(a))); }
+
+// Cosines and sines of the attitude angles (pitch, roll, yaw), each formed once for the
+// attitude matrix, E and its rate.
+template <class S> struct AttitudeTrig {
+  S cp, sp, cr, sr, cy, sy;
+  AttitudeTrig(const S& pitch, const S& roll, const S& yaw) {
+    using std::cos; using std::sin;
+    cp = cos(pitch), sp = sin(pitch), cr = cos(roll), sr = sin(roll), cy = cos(yaw), sy = sin(yaw);
+  }
+};
 
 // Eq. (2.30a): rotation about X, then Y, then Z of the parent; maps child-frame
 // components to parent-frame components.
@@ -37,31 +45,38 @@ template <class S> Mat3<S> orientationXYZ(const Vec3<S>& angle) {
 
 // Eq. (2.2): omega = E(roll, yaw) * (pitch_rate + theta_dot, roll_rate, yaw_rate),
 // components in F_c. Columns belong to pitch, roll, yaw.
-template <class S> Mat3<S> eulerRateMatrix(const S& roll, const S& yaw) {
-  using std::cos; using std::sin;
+template <class S> Mat3<S> eulerRateMatrix(const AttitudeTrig<S>& t) {
   Mat3<S> e;
-  e << cos(roll) * cos(yaw), -sin(yaw), S(0),
-       -sin(roll),            S(0),      S(1),
-       cos(roll) * sin(yaw),  cos(yaw),  S(0);
+  e << t.cr * t.cy, -t.sy, S(0),
+       -t.sr,       S(0),  S(1),
+       t.cr * t.sy, t.cy,  S(0);
   return e;
+}
+template <class S> Mat3<S> eulerRateMatrix(const S& roll, const S& yaw) {
+  return eulerRateMatrix(AttitudeTrig<S>(S(0), roll, yaw));
 }
 
 // Time derivative of eulerRateMatrix (its pitch column's rate is included
 // through roll and yaw only, since E does not depend on pitch).
-template <class S> Mat3<S> eulerRateMatrixDot(const S& roll, const S& yaw, const S& rollRate, const S& yawRate) {
-  using std::cos; using std::sin;
-  const S cr = cos(roll), sr = sin(roll), cy = cos(yaw), sy = sin(yaw);
+template <class S> Mat3<S> eulerRateMatrixDot(const AttitudeTrig<S>& t, const S& rollRate, const S& yawRate) {
+  const S &cr = t.cr, &sr = t.sr, &cy = t.cy, &sy = t.sy;
   Mat3<S> d;
   d << -sr * cy * rollRate - cr * sy * yawRate, -cy * yawRate, S(0),
        -cr * rollRate,                          S(0),          S(0),
        -sr * sy * rollRate + cr * cy * yawRate, -sy * yawRate, S(0);
   return d;
 }
+template <class S> Mat3<S> eulerRateMatrixDot(const S& roll, const S& yaw, const S& rollRate, const S& yawRate) {
+  return eulerRateMatrixDot(AttitudeTrig<S>(S(0), roll, yaw), rollRate, yawRate);
+}
 
 // Attitude of F_c (= F_p) in the orbital frame: pitch about X_s, roll about
 // Z_1, yaw about Y_2 (Fig. 2-4); maps F_c components to F_s components.
+template <class S> Mat3<S> attitudeMatrix(const AttitudeTrig<S>& t) {
+  return rotX(t.cp, t.sp) * rotZ(t.cr, t.sr) * rotY(t.cy, t.sy);
+}
 template <class S> Mat3<S> attitudeMatrix(const S& pitch, const S& roll, const S& yaw) {
-  return rotX(pitch) * rotZ(roll) * rotY(yaw);
+  return attitudeMatrix(AttitudeTrig<S>(pitch, roll, yaw));
 }
 
 // Rotation about a body's own axis 0, 1 or 2.
