@@ -31,6 +31,7 @@ class Orbit {
  private:
   OrbitElements el_;
   double n_;            // mean motion 2 pi / P
+  double rootPlus_, rootMinus_, p3_, p15_;  // sqrt(1 + e), sqrt(1 - e), (1 - e^2)^3, (1 - e^2)^1.5
   double meanAnomaly0_; // mean anomaly at t = 0
 };
 
