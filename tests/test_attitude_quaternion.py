@@ -141,8 +141,8 @@ def test_quaternion_and_euler_agree_over_an_orbit(config, tmp_path):
 
 
 def test_fel_tumbles_through_roll_90_for_five_orbits(tmp_path):
-    """The FEL rolled at 0.3 deg/s (4.5 orbital rates) from its design attitude: the Euler model stops at
-    roll = +-90 deg (E of Eq. 2.2 singular); the quaternion one flies on for five orbits through several
+    """The FEL rolled at 0.3 deg/s (4.5 orbital rates) from its design attitude: the Euler model's run fails
+    near roll = +-90 deg (E of Eq. 2.2 near singular, the derivatives growing as 1/cos roll); the quaternion one flies on for five orbits through several
     passes, with its quaternion's norm kept (drift reported). (The default experiment tumbles in pitch: its
     roll stays far from 90 deg.)"""
     start = {"roll_rate": 0.3}

@@ -20,8 +20,8 @@ Orbit::Orbit(const OrbitElements& elements)
       p15_(std::pow(1.0 - elements.eccentricity * elements.eccentricity, 1.5)) {
   const double e = el_.eccentricity;
   const double th = el_.trueAnomalyStart;
-  const double E = 2.0 * std::atan2(std::sqrt(1.0 - e) * std::sin(0.5 * th),
-                                    std::sqrt(1.0 + e) * std::cos(0.5 * th));
+  // tan(E / 2) = sqrt((1 - e) / (1 + e)) tan(theta / 2), the inverse of eccentricToTrue
+  const double E = 2.0 * std::atan2(rootMinus_ * std::sin(0.5 * th), rootPlus_ * std::cos(0.5 * th));
   // Keep the revolution count of the start anomaly so theta stays continuous.
   const double turns = std::round((th - eccentricToTrue(E, rootPlus_, rootMinus_)) / kTwoPi);
   meanAnomaly0_ = E - e * std::sin(E) + kTwoPi * turns;
