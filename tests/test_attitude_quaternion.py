@@ -7,6 +7,8 @@ generalized speeds of the Kane assembly, q_dot = 1/2 q (x) omega.
   the random quaternions there are not of unit norm, so the check also shows
   that the equations do not see the norm;
 * directional derivatives, allocations;
+* near roll = +-90 deg: the Euler accelerations' 1 / cos roll growth, the
+  quaternion model's none;
 * trajectories: quaternion vs Euler away from the singularity; the FEL
   through roll = +-90 deg; a circular-orbit tumble's Jacobi integral; a
   torque-free axisymmetric body against the closed-form precession;
@@ -140,17 +142,42 @@ def test_quaternion_and_euler_agree_over_an_orbit(config, tmp_path):
     assert np.abs(norm - 1).max() < 1e-9
 
 
+RATES = ("pitch_rate", "roll_rate", "yaw_rate")
+
+
+def test_near_roll_90_the_euler_accelerations_grow_as_1_over_cos_roll_and_the_quaternion_ones_do_not(tmp_path):
+    """The FEL at roll = 90 deg - delta, tumbling (0.3 deg/s in roll, 0.01 and 0.02 deg/s in pitch and yaw): in
+    Euler angles E of Eq. 2.2 loses rank as cos roll = sin delta -> 0, and the pitch and yaw accelerations grow as
+    1 / sin delta (sin delta times them the same within 1 % from delta = 1e-3 to 1e-5 rad, a 100-fold growth); at the
+    same attitudes and body rates the quaternion model's omega_dot converges as delta -> 0, roll = 90 deg itself included
+    (each step of delta changes it by less than the step before)."""
+    def accelerations(delta, attitude):
+        start = {"pitch": 10.0, "roll": 90.0 - math.degrees(delta), "yaw": 20.0,
+                 "pitch_rate": 0.01, "roll_rate": 0.3, "yaw_rate": 0.02}
+        config = variant(CONFIGS / "fel.yaml", tmp_path, f"{attitude}_{delta:g}", attitude=attitude, initial=start)
+        with PlantFunction(fmu_for(config, tmp_path)) as plant:
+            rates = [plant.state_names.index(n) for n in (OMEGA if attitude == "quaternion" else RATES)]
+            return plant.derivatives(plant.x0)[rates]
+
+    deltas = (1e-3, 1e-4, 1e-5)
+    scaled = np.array([math.sin(d) * accelerations(d, "euler") for d in deltas])
+    print("sin(delta) x (pitch, roll, yaw) accelerations:", scaled)
+    assert scaled[:, [0, 2]] == pytest.approx(np.tile(scaled[0, [0, 2]], (3, 1)), rel=1e-2)
+    assert np.abs(scaled[0, [0, 2]]).min() > 1e3 * np.abs(scaled[0, 1])   # pitch and yaw carry the singularity
+    omega_dot = np.array([accelerations(d, "quaternion") for d in (*deltas, 0.0)])
+    steps = np.linalg.norm(np.diff(omega_dot, axis=0), axis=1)
+    print("quaternion omega_dot:", omega_dot, "changes:", steps)
+    assert np.all(np.isfinite(omega_dot)) and np.all(steps[1:] < steps[:-1])
+    assert steps[-1] < 1e-3 * np.linalg.norm(omega_dot[-1])
+
+
 def test_fel_tumbles_through_roll_90_for_five_orbits(tmp_path):
-    """The FEL rolled at 0.3 deg/s (4.5 orbital rates) from its design attitude: the Euler model's run fails
-    near roll = +-90 deg (E of Eq. 2.2 near singular, the derivatives growing as 1/cos roll); the quaternion one flies on for five orbits through several
-    passes, with its quaternion's norm kept (drift reported). (The default experiment tumbles in pitch: its
-    roll stays far from 90 deg.)"""
-    start = {"roll_rate": 0.3}
-    euler = variant(CONFIGS / "fel.yaml", tmp_path, "rolling", initial=start)
-    period = float(load_config(euler)["orbit"]["period"])
-    with pytest.raises(Exception):   # fmpy's CVode: too many steps (the FMU's own, unlimited, steps on)
-        simulate(fmu_for(euler, tmp_path), 5 * period, ANGLES, period / 2000, fmi_type="ModelExchange")
-    fmu = fmu_for(quaternion_variant(CONFIGS / "fel.yaml", tmp_path, initial=start), tmp_path)
+    """The FEL rolled at 0.3 deg/s (4.5 orbital rates) from its design attitude, in quaternion mode: five orbits
+    through several passes near roll = +-90 deg, with its quaternion's norm kept (drift reported) and its Jacobi
+    integral conserved. (The default experiment tumbles in pitch: its roll stays far from 90 deg.)"""
+    config = quaternion_variant(CONFIGS / "fel.yaml", tmp_path, initial={"roll_rate": 0.3})
+    period = float(load_config(config)["orbit"]["period"])
+    fmu = fmu_for(config, tmp_path)
     # rtol 1e-10: 9 passes, drift 9e-14, Jacobi change 1.1e-10, final roll 2e-11 rad from the run at 1e-12
     result = simulate(fmu, 5 * period, [*ANGLES, *QUATERNION, "energy.jacobi", "orbit_count"], period / 2000,
                       rtol=1e-10)
