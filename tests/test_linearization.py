@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
+from fmpy import simulate_fmu
 
 import orbiflex
 from orbiflex.control.closed_loop import simulate_closed_loop
@@ -40,8 +40,9 @@ def test_the_exact_linearization_agrees_with_central_differences(fel):
 
 def test_eigenvalues_match_the_frequencies_of_free_small_motion(fel):
     """Start on the real part of an eigenvector of a stable oscillatory pair: the linear response is
-    Re(v e^(lambda t)); the zero crossings of the free nonlinear motion give |Im lambda| (measured:
-    pitch 7e-9, the first three appendage modes 2e-11 relative)."""
+    Re(v e^(lambda t)); the zero crossings of the free nonlinear motion (the FMU's own CVODE at rtol 1e-11,
+    every state's start value set) give |Im lambda| (measured: pitch 9e-9, the first three appendage modes
+    2e-11 relative)."""
     fmu, linear = fel
     A = np.asarray(linear.A)
     names = [s.replace("__", ".") for s in linear.state_labels]
@@ -56,17 +57,13 @@ def test_eigenvalues_match_the_frequencies_of_free_small_motion(fel):
         dominant = int(np.argmax(np.abs(v[:n]) / np.array([0.1 if name in ANGLES else 1e-3 for name in names[:n]])))
         scale = (1e-4 if names[dominant] in ANGLES else 1e-6) / abs(v[dominant])
         period = 2 * math.pi / eigenvalues[k].imag
-        with PlantFunction(fmu) as plant:
-            index = dominant
-            t_end = 4 * period   # nonlinear, but at 1e-4 rad / 1e-6 m the frequency shift is ~1e-8
-            solution = solve_ivp(lambda t, x: plant.derivatives(x, t=t), (0.0, t_end), x_eq + scale * v,
-                                 method="DOP853", rtol=1e-11, atol=1e-15, max_step=period / 40, dense_output=True)
-            assert solution.success
-            t = np.linspace(0.0, t_end, 8000)
-            y = solution.sol(t)[index] - x_eq[index]
-        crossings = t[:-1][np.sign(y[:-1]) != np.sign(y[1:])]
-        crossings = crossings - (y[:-1][np.sign(y[:-1]) != np.sign(y[1:])]
-                                 / np.diff(y)[np.sign(y[:-1]) != np.sign(y[1:])]) * (t[1] - t[0])
+        t_end = 4 * period   # nonlinear, but at 1e-4 rad / 1e-6 m the frequency shift is ~1e-8
+        run = simulate_fmu(str(fmu), fmi_type="CoSimulation", stop_time=t_end, relative_tolerance=1e-11,
+                           output_interval=t_end / 8000, start_values=dict(zip(names, x_eq + scale * v)),
+                           output=[names[dominant]])
+        t, y = run["time"], run[names[dominant]] - x_eq[dominant]
+        change = np.sign(y[:-1]) != np.sign(y[1:])
+        crossings = t[:-1][change] - y[:-1][change] / np.diff(y)[change] * np.diff(t)[change]
         measured = math.pi / np.mean(np.diff(crossings))
         # The issue asks for 1 %; the zero crossings of 4 periods at 8000 samples resolve ~1e-8.
         assert measured == pytest.approx(eigenvalues[k].imag, rel=1e-6), names[dominant]
