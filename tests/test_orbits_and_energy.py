@@ -48,9 +48,11 @@ def variant(config, tmp_path, **orbit):
 
 @pytest.mark.parametrize("name", ["rigid_satellite", "ng_satellite", "chan_mss", "fel"])
 def test_jacobi_integral_is_conserved_in_a_circular_orbit(name, tmp_path):
+    """The default experiment in the FMU's own CVODE at rtol 1e-12 (Co-Simulation, 1000 communication points; fmpy's
+    Model Exchange CVode would need an output every half of the fastest mode's period): T2 - T0 + U constant."""
     fmu = fmu_for(variant(CONFIGS / f"{name}.yaml", tmp_path, eccentricity=0.0), tmp_path)
-    interval = float(read_model_description(str(fmu)).defaultExperiment.stepSize) / 2  # room for tight steps
-    result = simulate_fmu(str(fmu), fmi_type="ModelExchange", relative_tolerance=1e-12, output_interval=interval,
+    stop = float(read_model_description(str(fmu)).defaultExperiment.stopTime)
+    result = simulate_fmu(str(fmu), fmi_type="CoSimulation", relative_tolerance=1e-12, output_interval=stop / 1000,
                           output=["energy.jacobi", "pitch"])
     j = result["energy.jacobi"]
     assert np.max(np.abs(j - j[0])) / abs(j[0]) < 1e-8
