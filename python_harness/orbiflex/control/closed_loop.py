@@ -319,9 +319,11 @@ class _Loop:
     def rhs(self, t, z, held):
         if self.reached is not None:
             self.reached(t)
+        sets = self.plant.state_sets + 1   # inputs() sets the state once
         u, values = self.inputs(t, z, held)
         self._set_inputs([u[n] for n in self.input_names])
-        self.plant.set_state(z[:self.nx], t=t)   # again: a callable controller may have probed other states
+        if self.plant.state_sets != sets:   # a callable controller probed other states: back to this one
+            self.plant.set_state(z[:self.nx], t=t)
         dz = [self.plant.state_derivatives()]
         for block in self.blocks:
             if block.nx and block.sample_time is None:

@@ -225,22 +225,34 @@ class PlantFunction(FmuInstance):
             if self.nx:
                 self._call(self._fmu.getContinuousStates, self._x, self.nx)
             self.x0 = np.array(self._x[:])
+            # The calls of every right-hand side, straight through ctypes (as RealValues), on NumPy views
+            # of the state and derivative arrays.
+            self._x_values = np.frombuffer(self._x, dtype=float, count=self.nx)
+            self._dx_values = np.frombuffer(self._dx, dtype=float, count=self.nx)
+            arrays = (ctypes.c_void_p, ctypes.c_size_t)
+            self._set_time = self._c_function("fmi2SetTime", argtypes=(ctypes.c_double,))
+            self._set_states = self._c_function("fmi2SetContinuousStates", ctypes.addressof(self._x), self.nx,
+                                                argtypes=arrays)
+            self._get_derivatives = self._c_function("fmi2GetDerivatives", ctypes.addressof(self._dx), self.nx,
+                                                     argtypes=arrays)
+            self.state_sets = 0   # how many times set_state was called (a loop sees whether a controller did)
         except BaseException:
             self.close()   # nothing is left behind: the instance and the unpacked files go
             raise
 
     def set_state(self, x, *, t=0.0):
         """Set time ``t`` [s] and the continuous states ``x``; outputs read after this belong to them."""
-        self._call(self._fmu.setTime, float(t))
+        self._set_time(float(t))
         if self.nx:
-            self._x[:] = np.asarray(x, dtype=float)
-            self._call(self._fmu.setContinuousStates, self._x, self.nx)
+            self._x_values[:] = x
+            self._set_states()
+        self.state_sets += 1
 
     def state_derivatives(self):
         """State derivatives at the state, time and inputs last set."""
         if self.nx:
-            self._call(self._fmu.getDerivatives, self._dx, self.nx)
-        return np.array(self._dx[:])
+            self._get_derivatives()
+        return self._dx_values.copy()
 
     def derivatives(self, x, *, t=0.0, inputs=None):
         """State derivatives at time ``t`` and state ``x`` (with optional inputs by name)."""
