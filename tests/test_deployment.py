@@ -66,7 +66,11 @@ def test_angular_momentum_is_conserved_in_free_space_while_deploying_and_retract
     data["bodies"][2]["initial"] = {"P1": 0.05, "Q1_rate": 0.002}
     fmu = fmu_for(write(tmp_path, "free", data), tmp_path)
     names = ["angular_momentum.x", "angular_momentum.y", "angular_momentum.z", "pedal.deployed_length", "mast.deployed_length"]
-    result = simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=1000.0, relative_tolerance=1e-11, output_interval=0.05, output=names)
+    # the FMU's own CVODE, which meets the two impulses as FMI time events of its own (fmpy's ME loop meets sfu's
+    # in test_cosimulation.py's references; here it would need an output every 0.05 s, as its CVode takes at most
+    # 500 steps per output)
+    result = simulate_fmu(str(fmu), fmi_type="CoSimulation", stop_time=1000.0, relative_tolerance=1e-11,
+                          output_interval=1.0, output=names)
     H = np.column_stack([result[n] for n in names[:3]])
     assert result["pedal.deployed_length"][-1] == pytest.approx(9.7) and result["mast.deployed_length"][-1] == pytest.approx(4.0)
     assert np.linalg.norm(H[0]) > 0
@@ -85,7 +89,8 @@ def test_angular_momentum_is_conserved_in_free_space_while_slewing(tmp_path):
     data["bodies"][2]["slew"] = {"axis": "z", "profile": "sine_ramp", "angle": 90.0, "duration": 300.0}
     fmu = fmu_for(write(tmp_path, "slewing_free", data), tmp_path)
     names = ["angular_momentum.x", "angular_momentum.y", "angular_momentum.z"]
-    result = simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=400.0, relative_tolerance=1e-11, output_interval=0.5, output=names)
+    result = simulate_fmu(str(fmu), fmi_type="CoSimulation", stop_time=400.0, relative_tolerance=1e-11,
+                          output_interval=0.5, output=names)
     H = np.column_stack([result[n] for n in names])
     assert np.max(np.linalg.norm(H - H[0], axis=1)) < 1e-7 * np.linalg.norm(H[0])
 
