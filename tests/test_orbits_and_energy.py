@@ -13,9 +13,10 @@ SHIPPED = sorted(CONFIGS.glob("*.yaml"))
 
 
 @pytest.mark.parametrize("config", SHIPPED, ids=lambda p: p.stem)
-def test_fmu_simulates_one_orbit_and_a_fixed_step_minute(config):
+def test_fmu_simulates_one_orbit_and_ten_fixed_step_seconds(config):
     """The default experiment (one orbit) to its end as Co-Simulation, in 1000 communication steps of the
-    FMU's own CVODE; Model Exchange over a minute by fmpy's Euler and CVode. (fmpy validates every FMU in
+    FMU's own CVODE; Model Exchange over 10 s by fmpy's Euler (10,000 steps of 1 ms, each a Python step of
+    fmpy's) and CVode. (fmpy validates every FMU in
     test_cosimulation.py. An orbit through fmpy's Model Exchange CVode is step-limited to the fastest
     mode's period (at most 500 steps per output interval): a geosynchronous day of insat2_fe's 1.9-Hz
     modes is 162,000 output points and spends minutes in fmpy's own loop.)"""
@@ -28,12 +29,12 @@ def test_fmu_simulates_one_orbit_and_a_fixed_step_minute(config):
     assert result["orbit_count"][-1] == pytest.approx(1.0, abs=1e-9)
     assert np.all(np.isfinite(result["pitch"]))
     # fmpy's fixed-step Euler steps at the output interval
-    euler = simulate_fmu(str(fmu), fmi_type="ModelExchange", solver="Euler", stop_time=60.0, step_size=1e-3, output_interval=1e-3,
+    euler = simulate_fmu(str(fmu), fmi_type="ModelExchange", solver="Euler", stop_time=10.0, step_size=1e-3, output_interval=1e-3,
                          output=["pitch", "roll", "yaw"])[::1000]
-    assert euler["time"][-1] == pytest.approx(60.0)
-    cvode = simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=60.0, relative_tolerance=1e-10, output_interval=1.0,
+    assert euler["time"][-1] == pytest.approx(10.0)
+    cvode = simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=10.0, relative_tolerance=1e-10, output_interval=1.0,
                          output=["pitch", "roll", "yaw"])
-    for angle in ("pitch", "roll", "yaw"):  # first-order Euler at 1 ms stays close to CVode over a minute
+    for angle in ("pitch", "roll", "yaw"):  # first-order Euler at 1 ms stays close to CVode
         assert np.max(np.abs(euler[angle] - cvode[angle])) < 1e-6 + 1e-3 * np.max(np.abs(cvode[angle]))
 
 
