@@ -44,23 +44,27 @@ void rigidMass(double m, const Vec3<S>& s, const Mat3<S>& J, const Eigen::Matrix
 // and deployment), on which the body's modal rows of JL are zero, then its nk
 // modal ones, on which JL is the unit vector of the mode: there MJ is the
 // column of Mk and MJJ a row of MJ or the modal mass. Rows of JL: 6 rigid
-// (V, Omega), nk modal, nx thermal and deployment.
+// (V, Omega), nk modal, nx thermal and deployment. On the first `skipped`
+// columns (the root's, when their block comes from the second moments:
+// DataT::rootFromMoments) only MJJ's entries with the body's modal columns are formed.
 
-template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
+template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b, int skipped) {
   const int nk = bm.modeCount(), rows = 6 + bm.shapeCount();
   const int na = static_cast<int>(b.JL.cols()), ng = na - nk;
   const bool extra = rows > 6 + nk;  // thermal or deployment rows
   const double m = bm.mass();
   const Mat3<S> J = b.N.trace() * Mat3<S>::Identity() - b.N;  // Eq. (2.36)
-  const Vec3<S> first = b.S;  // a copy the stores to MJ cannot alias: it stays in registers
+  const Vec3<S> moment = b.S;  // a copy the stores to MJ cannot alias: it stays in registers
   using Column6 = Eigen::Map<const Eigen::Matrix<S, 6, 1>>;
   const S* jl = b.JL.data();
   const S* mk = b.Mk.data();
   S* mjj = b.MJJ.data();
-  for (int c = 0; c < ng; ++c) {
+  for (int c = 0; c < skipped; ++c)
+    for (int s = 0; s < nk; ++s) mjj[c + (ng + s) * na] = Column6(mk + s * rows).dot(Column6(jl + c * rows));
+  for (int c = skipped; c < ng; ++c) {
     auto mj = b.MJ.col(c);
     const Eigen::Matrix<S, 6, 1> rigid = Column6(jl + c * rows);
-    rigidMass(m, first, J, rigid, mj);
+    rigidMass(m, moment, J, rigid, mj);
     for (int i = 6; i < rows; ++i) mj(i) = Column6(mk + (i - 6) * rows).dot(rigid);  // Mk is symmetric
     if (extra)
       for (int x = 6 + nk; x < rows; ++x) mj += b.Mk.col(x - 6) * b.JL(x, c);
@@ -148,8 +152,8 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
 template void massMatrixConstants(const ShapeIntegrals&, BodyState&);
 template void massMatrixConstants(const ShapeIntegrals&, BodyStateT<DualNumber>&);
 template void bodyMassMatrix(const BodyModel&, BodyState&);
-template void projectMassMatrix(const BodyModel&, BodyState&);
-template void projectMassMatrix(const BodyModel&, BodyStateT<DualNumber>&);
+template void projectMassMatrix(const BodyModel&, BodyState&, int);
+template void projectMassMatrix(const BodyModel&, BodyStateT<DualNumber>&, int);
 template void bodyMassMatrix(const BodyModel&, BodyStateT<DualNumber>&);
 template Eigen::Vector3d bodyForce(const BodyModel&, BodyState&, const Eigen::Vector3d&, const Eigen::Vector3d&, double);
 template Vec3<DualNumber> bodyForce(const BodyModel&, BodyStateT<DualNumber>&, const Vec3<DualNumber>&,

@@ -14,6 +14,9 @@ namespace orbiflex {
 template <class S> DataT<S>::DataT(const Model& model)
     : solver(model), solverFlexible(model.coordinateCount() - 3, 4) {
   const int n = model.coordinateCount(), nc = n + model.prescribedCount();
+  const Spacecraft& sc = model.spacecraft();
+  rootFromMoments = !(sc.thesisMassRate && sc.massRateScope == Spacecraft::MassRateScope::Appendage);
+  for (int k = 0; k < model.bodyCount(); ++k) rootFromMoments = rootFromMoments && model.body(k).thermalCount() == 0;
   body.resize(model.bodyCount());
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodyModel& bm = model.body(k);
@@ -81,6 +84,24 @@ double thesisAppendageRate(const Model& model, int k, const BodyStateT<S>& b) {
   const Spacecraft& sc = model.spacecraft();
   if (!sc.thesisMassRate || sc.massRateScope != Spacecraft::MassRateScope::Appendage) return 0.0;
   return model.body(k).deploying() ? b.lengthRate / b.length : 0.0;
+}
+
+// The root columns' block of the mass matrix (its upper triangle) and their momentum columns, when
+// every body moves on root column a at t_a x r (DataT::rootFromMoments), t_a the column's angular
+// velocity in F_c (E's columns and X_s: the root's partial velocities):
+//   Σ ∫ (t_a x r).(t_b x r) dm = t_a^T I t_b,  I = tr(R) E - R,  Σ ∫ t_a x r dm = t_a x (M cm),
+// R = Σ ∫ r r^T dm about O_c (kinematics.hpp), instead of each body's share over its own columns.
+template <class S> void rootBlock(const Model& model, DataT<S>& d) {
+  using Turns = Eigen::Matrix<S, 3, kRootColumns>;
+  d.secondMoments = secondMoments(model, d);
+  const Turns t = d.body[0].JL.template block<3, kRootColumns>(3, 0);
+  const Turns inertiaT = inertiaOf(d.secondMoments) * t;
+  const Vec3<S> first = model.totalMass() * d.cm;
+  const int n = model.coordinateCount(), column[kRootColumns] = {0, 1, 2, n};
+  for (int b = 0; b < kRootColumns; ++b) {
+    for (int a = 0; a <= b; ++a) d.massExt(column[a], column[b]) += t.col(a).dot(inertiaT.col(b));
+    d.momentum.col(column[b]) += t.col(b).cross(first);
+  }
 }
 
 }  // namespace
@@ -160,7 +181,8 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     // Kane projection on the columns the body's motion depends on.
     const std::vector<int>& cols = model.activeColumns(k);
     const int na = static_cast<int>(cols.size());
-    projectMassMatrix(bm, b);
+    const int skipped = d.rootFromMoments ? kRootColumns : 0;  // (rootBlock below)
+    projectMassMatrix(bm, b, skipped);
     d.cmAccel0 += bodyForce(bm, b, d.l, d.cm, d.orbit.muOverR3);
     const BodySpec& spec = model.spacecraft().bodies[k];
     if (model.environmentActive() && spec.surface.active) {
@@ -192,12 +214,15 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
             b.JF(c) -= ownMassRate * b.MJJ(std::min(r, c), std::max(r, c)) * d.qdExt(cols[r]);
     S* mass = d.massExt.data();
     const int* index = b.massIndex.data();
+    index += skipped * (skipped + 1) / 2;
     for (int c = 0; c < na; ++c) {
+      d.forceExt(cols[c]) += b.JF(c);
+      if (c < skipped) continue;
       for (int r = 0; r <= c; ++r) mass[*index++] += b.MJJ(r, c);
       d.momentum.col(cols[c]).noalias() += b.C * b.MJ.col(c).template head<3>();
-      d.forceExt(cols[c]) += b.JF(c);
     }
   }
+  if (d.rootFromMoments) rootBlock(model, d);
   // Kinetic energy relative to the moving centre of mass: subtract the motion
   // of C^f (DESIGN §4.2), i.e. a point mass -M at the centre of mass.
   const int nc = static_cast<int>(d.massExt.cols());

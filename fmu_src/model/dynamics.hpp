@@ -22,6 +22,9 @@ template <class S> using VectorX = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 template <class S> using MatrixX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
 using DualNumber = Dual<double>;
 
+// The root's columns, the first of every body's (Model::activeColumns): pitch, roll, yaw and theta.
+constexpr int kRootColumns = 4;
+
 // Inputs of the FMU: generalized torques on (pitch, roll, yaw) and a
 // body-frame torque on B_c, both N m.
 template <class S> struct InputsT {
@@ -70,6 +73,11 @@ template <class S> struct DataT {
   explicit DataT(const Model& model);
 
   std::vector<BodyStateT<S>> body;
+  // Whether the mass matrix's block on the root columns and their momentum come from the second
+  // moments of the whole tree (dynamics.cpp: rootBlock) rather than body by body: when every body's
+  // partial velocities on them are those of a rigid turn, t x r (no thermal rows, whose amplitudes
+  // turn with the sun; no per-body generalized momenta for deployment_model: thesis_appendage).
+  bool rootFromMoments;
   // Over the extended coordinates (q, theta, slew angles), P = prescribedCount():
   MatrixX<S> massExt;         // (n+P)^2 mass matrix, centre-of-mass corrected
   Eigen::Matrix<S, 3, Eigen::Dynamic> momentum;  // 3 x (n+P): Σ ∫ partial velocities dm = M ∂v_cm/∂q_d
@@ -100,6 +108,7 @@ template <class S> struct DataT {
   // with a quaternion) and its rate
   Matrix3 attitudeMatrix, E, Edot;
   Vector3 l, sun, cm;                         // sun: F_c components
+  Matrix3 secondMoments;                      // Σ ∫ r r^T dm about O_c, F_c (if rootFromMoments)
   Eigen::VectorXd slewAngle;                  // per slewing body
   // Environment (issue 12): the instant's state, and the loads' resultants in F_c
   // (forces; torques about O_c, then about C^f after the evaluation).

@@ -207,9 +207,29 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
   }
 }
 
+// Body k adds ∫ (o + C u)(o + C u)^T dm = m o o^T + o (C S)^T + (C S) o^T + C N C^T = o h^T + h o^T + C N C^T
+// with h = m o / 2 + C S: symmetric, so its upper triangle, mirrored after the sum.
+template <class S> Mat3<S> secondMoments(const Model& model, const DataT<S>& d) {
+  Mat3<S> moments = Mat3<S>::Zero();
+  for (int k = 0; k < model.bodyCount(); ++k) {
+    const BodyStateT<S>& b = d.body[k];
+    const double m = model.body(k).mass();
+    const Vec3<S> h = (0.5 * m) * b.o + b.C * b.S;
+    const Mat3<S> CN = b.C * b.N;
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r <= c; ++r) moments(r, c) += b.o(r) * h(c) + h(r) * b.o(c) + CN.row(r).dot(b.C.row(c));
+  }
+  moments(1, 0) = moments(0, 1);
+  moments(2, 0) = moments(0, 2);
+  moments(2, 1) = moments(1, 2);
+  return moments;
+}
+
 template void frameKinematics(const Model&, Data&, const Eigen::Ref<const Eigen::VectorXd>&,
                               const Eigen::Ref<const Eigen::VectorXd>&);
 template void frameKinematics(const Model&, DataT<DualNumber>&, const Eigen::Ref<const VectorX<DualNumber>>&,
                               const Eigen::Ref<const VectorX<DualNumber>>&);
+template Mat3<double> secondMoments(const Model&, const Data&);
+template Mat3<DualNumber> secondMoments(const Model&, const DataT<DualNumber>&);
 
 }  // namespace orbiflex

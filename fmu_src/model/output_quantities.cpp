@@ -1,4 +1,5 @@
 #include "dynamics.hpp"
+#include "kinematics.hpp"
 
 namespace orbiflex {
 
@@ -10,21 +11,8 @@ template <class S> void outputQuantities(const Model& model, DataT<S>& d) {
   d.outputsValid = true;
   const int n = model.coordinateCount();
   const double M = model.totalMass();
-  // Second moments about the centre of mass. Body k adds
-  // ∫ (o + C u)(o + C u)^T dm = m o o^T + o (C S)^T + (C S) o^T + C N C^T = o h^T + h o^T + C N C^T
-  // with h = m o / 2 + C S: symmetric, so its upper triangle, mirrored after the sum.
-  d.Nsys.setZero();
-  for (int k = 0; k < model.bodyCount(); ++k) {
-    const BodyStateT<S>& b = d.body[k];
-    const double m = model.body(k).mass();
-    const Vector3 h = (0.5 * m) * b.o + b.C * b.S;
-    const Matrix3 CN = b.C * b.N;
-    for (int c = 0; c < 3; ++c)
-      for (int r = 0; r <= c; ++r) d.Nsys(r, c) += b.o(r) * h(c) + h(r) * b.o(c) + CN.row(r).dot(b.C.row(c));
-  }
-  d.Nsys(1, 0) = d.Nsys(0, 1);
-  d.Nsys(2, 0) = d.Nsys(0, 2);
-  d.Nsys(2, 1) = d.Nsys(1, 2);
+  // Second moments about the centre of mass (those about O_c kept by the evaluation when it used them).
+  d.Nsys = d.rootFromMoments ? d.secondMoments : secondMoments(model, d);
   d.Nsys -= M * d.cm * d.cm.transpose();
   d.inertiaSys = d.Nsys.trace() * Matrix3::Identity() - d.Nsys;  // Eq. (2.36)
 
@@ -34,15 +22,23 @@ template <class S> void outputQuantities(const Model& model, DataT<S>& d) {
   d.linearMomentum.setZero();
   d.angularMomentum.setZero();
   d.potentialElastic = 0;
+  const int skipped = d.rootFromMoments ? kRootColumns : 0;  // MJ is not formed on these (projectMassMatrix)
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodyStateT<S>& b = d.body[k];
     const std::vector<int>& cols = model.activeColumns(k);
     Eigen::Matrix<S, 6, 1> p = Eigen::Matrix<S, 6, 1>::Zero();
-    for (int c = 0; c < static_cast<int>(cols.size()); ++c) p += b.MJ.col(c).template head<6>() * d.qdExt(cols[c]);
+    for (int c = skipped; c < static_cast<int>(cols.size()); ++c) p += b.MJ.col(c).template head<6>() * d.qdExt(cols[c]);
     const Vector3 linear = b.C * p.template head<3>();
     d.linearMomentum += linear;
     d.angularMomentum += b.o.cross(linear) + b.C * p.template tail<3>();
     d.potentialElastic += b.elasticEnergy;
+  }
+  if (d.rootFromMoments) {  // the root columns' share: at the angular velocity w they give, Σ ∫ w x r dm
+    // = w x (M cm) and Σ ∫ r x (w x r) dm = (tr(R) E - R) w with R = Σ ∫ r r^T dm about O_c
+    const Vector3 w = d.body[0].JL.template block<3, kRootColumns>(3, 0) *
+                      Eigen::Matrix<S, kRootColumns, 1>(d.qdExt(0), d.qdExt(1), d.qdExt(2), d.qdExt(n));
+    d.linearMomentum += w.cross(M * d.cm);
+    d.angularMomentum += inertiaOf(d.secondMoments) * w;
   }
   d.angularMomentum = d.attitudeMatrix * (d.angularMomentum - d.cm.cross(d.linearMomentum));
 
