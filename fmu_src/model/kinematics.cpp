@@ -215,9 +215,9 @@ template <class S> Mat3<S> secondMoments(const Model& model, const DataT<S>& d) 
     const BodyStateT<S>& b = d.body[k];
     const double m = model.body(k).mass();
     const Vec3<S> h = (0.5 * m) * b.o + b.C * b.S;
-    const Mat3<S> CN = b.C * b.N;
+    const Mat3<S> CNC = (b.C * b.N) * b.C.transpose();
     for (int c = 0; c < 3; ++c)
-      for (int r = 0; r <= c; ++r) moments(r, c) += b.o(r) * h(c) + h(r) * b.o(c) + CN.row(r).dot(b.C.row(c));
+      for (int r = 0; r <= c; ++r) moments(r, c) += b.o(r) * h(c) + h(r) * b.o(c) + CNC(r, c);
   }
   moments(1, 0) = moments(0, 1);
   moments(2, 0) = moments(0, 2);
