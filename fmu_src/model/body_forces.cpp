@@ -44,9 +44,9 @@ void rigidMass(double m, const Vec3<S>& s, const Mat3<S>& J, const Eigen::Matrix
 // and deployment), on which the body's modal rows of JL are zero, then its nk
 // modal ones, on which JL is the unit vector of the mode: there MJ is the
 // column of Mk and MJJ a row of MJ or the modal mass. Rows of JL: 6 rigid
-// (V, Omega), nk modal, nx thermal and deployment. On the first `skipped`
-// columns (the root's, when their block comes from the second moments:
-// DataT::rootFromMoments) only MJJ's entries with the body's modal columns are formed.
+// (V, Omega), nk modal, nx thermal and deployment. The first `skipped` columns
+// (the root's, when their rows and columns come from the second moments and the
+// moments of momentum: DataT::rootFromMoments) are left out of MJ and of MJJ's rows and columns.
 
 template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b, int skipped) {
   const int nk = bm.modeCount(), rows = 6 + bm.shapeCount();
@@ -59,8 +59,6 @@ template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b,
   const S* jl = b.JL.data();
   const S* mk = b.Mk.data();
   S* mjj = b.MJJ.data();
-  for (int c = 0; c < skipped; ++c)
-    for (int s = 0; s < nk; ++s) mjj[c + (ng + s) * na] = Column6(mk + s * rows).dot(Column6(jl + c * rows));
   for (int c = skipped; c < ng; ++c) {
     auto mj = b.MJ.col(c);
     const Eigen::Matrix<S, 6, 1> rigid = Column6(jl + c * rows);
@@ -70,9 +68,9 @@ template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b,
       for (int x = 6 + nk; x < rows; ++x) mj += b.Mk.col(x - 6) * b.JL(x, c);
     for (int s = 0; s < nk; ++s) mjj[c + (ng + s) * na] = mj(6 + s);
     const Eigen::Matrix<S, 6, 1> mjRigid = mj.template head<6>();
-    for (int r = 0; r <= c; ++r) mjj[r + c * na] = Column6(jl + r * rows).dot(mjRigid);
+    for (int r = skipped; r <= c; ++r) mjj[r + c * na] = Column6(jl + r * rows).dot(mjRigid);
     if (extra)
-      for (int r = 0; r <= c; ++r)
+      for (int r = skipped; r <= c; ++r)
         for (int x = 6 + nk; x < rows; ++x) b.MJJ(r, c) += b.JL(x, r) * mj(x);
   }
   for (int s = 0; s < nk; ++s) {

@@ -12,8 +12,8 @@ namespace orbiflex {
 // a deploying body's at every evaluation), and those that depend on the deformation.
 template <class S> void massMatrixConstants(const ShapeIntegrals& I, BodyStateT<S>& b);
 template <class S> void bodyMassMatrix(const BodyModel& bm, BodyStateT<S>& b);
-// MJ = Mk JL and MJJ = JL^T Mk JL (Kane's projection on the body's active columns), but on the
-// first `skipped` columns only MJJ's entries with the body's modal columns.
+// MJ = Mk JL and MJJ = JL^T Mk JL (Kane's projection on the body's active columns), but for the
+// first `skipped` columns (neither MJ nor MJJ's rows and columns on them).
 template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b, int skipped);
 template <class S>
 Eigen::Matrix<S, 3, 1> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Eigen::Matrix<S, 3, 1>& l,

@@ -48,7 +48,7 @@ template <class S> DataT<S>::DataT(const Model& model)
     b.force = VectorX<S>::Zero(6 + nz);
   }
   massExt = MatrixX<S>::Zero(nc, nc);
-  momentum = Eigen::Matrix<S, 3, Eigen::Dynamic>::Zero(3, nc);
+  momentum = angularColumns = Eigen::Matrix<S, 3, Eigen::Dynamic>::Zero(3, nc);
   forceExt = qdExt = qddExt = scratchExt = VectorX<S>::Zero(nc);
   prescribedAcc = VectorX<S>::Zero(model.prescribedCount());
   rhs = qdd = scratchQ = VectorX<S>::Zero(n);
@@ -86,21 +86,27 @@ double thesisAppendageRate(const Model& model, int k, const BodyStateT<S>& b) {
   return model.body(k).deploying() ? b.lengthRate / b.length : 0.0;
 }
 
-// The root columns' block of the mass matrix (its upper triangle) and their momentum columns, when
-// every body moves on root column a at t_a x r (DataT::rootFromMoments), t_a the column's angular
-// velocity in F_c (E's columns and X_s: the root's partial velocities):
+// The root columns' rows and columns of the mass matrix (its upper triangle), their momentum
+// columns and their generalized forces, when every body moves on root column a at t_a x r
+// (DataT::rootFromMoments), t_a the column's angular velocity in F_c (E's columns and X_s: the
+// root's partial velocities), instead of each body's share over its own columns:
 //   Σ ∫ (t_a x r).(t_b x r) dm = t_a^T I t_b,  I = tr(R) E - R,  Σ ∫ t_a x r dm = t_a x (M cm),
-// R = Σ ∫ r r^T dm about O_c (kinematics.hpp), instead of each body's share over its own columns.
+// R = Σ ∫ r r^T dm about O_c (kinematics.hpp); with any other column c of partial velocities v_c,
+//   Σ ∫ (t_a x r).v_c dm = t_a . Σ ∫ r x v_c dm  (DataT::angularColumns),
+// and the generalized force Σ ∫ (t_a x r).f dm = t_a . (the forces' torque about O_c, DataT::rootTorque).
 template <class S> void rootBlock(const Model& model, DataT<S>& d) {
   using Turns = Eigen::Matrix<S, 3, kRootColumns>;
   d.secondMoments = secondMoments(model, d);
   const Turns t = d.body[0].JL.template block<3, kRootColumns>(3, 0);
   const Turns inertiaT = inertiaOf(d.secondMoments) * t;
   const Vec3<S> first = model.totalMass() * d.cm;
-  const int n = model.coordinateCount(), column[kRootColumns] = {0, 1, 2, n};
+  const int n = model.coordinateCount(), nc = static_cast<int>(d.massExt.cols()), column[kRootColumns] = {0, 1, 2, n};
   for (int b = 0; b < kRootColumns; ++b) {
     for (int a = 0; a <= b; ++a) d.massExt(column[a], column[b]) += t.col(a).dot(inertiaT.col(b));
     d.momentum.col(column[b]) += t.col(b).cross(first);
+    d.forceExt(column[b]) += t.col(b).dot(d.rootTorque);
+    for (int c = 3; c < nc; ++c)
+      if (c != n) d.massExt(std::min(c, column[b]), std::max(c, column[b])) += t.col(b).dot(d.angularColumns.col(c));
   }
 }
 
@@ -167,6 +173,10 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
 
   d.massExt.setZero();
   d.momentum.setZero();
+  if (d.rootFromMoments) {
+    d.angularColumns.setZero();
+    d.rootTorque.setZero();
+  }
   d.forceExt.setZero();
   d.cmAccel0.setZero();
   d.solarForce.setZero();
@@ -181,7 +191,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     // Kane projection on the columns the body's motion depends on.
     const std::vector<int>& cols = model.activeColumns(k);
     const int na = static_cast<int>(cols.size());
-    const int skipped = d.rootFromMoments ? kRootColumns : 0;  // (rootBlock below)
+    const int skipped = d.rootFromMoments ? kRootColumns : 0;  // the root columns (rootBlock below)
     projectMassMatrix(bm, b, skipped);
     d.cmAccel0 += bodyForce(bm, b, d.l, d.cm, d.orbit.muOverR3);
     const BodySpec& spec = model.spacecraft().bodies[k];
@@ -197,11 +207,13 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
       d.dragForce += Fd;
       d.dragTorque += b.o.cross(Fd) + b.C * drag.torque;
     }
-    // JL^T force: on the modal columns the force's modal rows.
+    // JL^T force: on the modal columns the force's modal rows; on the root columns (skipped) the
+    // force's torque about O_c.
     const int nk = bm.modeCount(), rows = 6 + bm.shapeCount(), ng = na - nk;
-    for (int c = 0; c < ng; ++c) b.JF(c) = b.JL.col(c).template head<6>().dot(b.force.template head<6>());
+    if (skipped) d.rootTorque += b.o.cross(b.C * b.force.template head<3>()) + b.C * b.force.template segment<3>(3);
+    for (int c = skipped; c < ng; ++c) b.JF(c) = b.JL.col(c).template head<6>().dot(b.force.template head<6>());
     if (rows > 6 + nk)  // thermal and deployment rows
-      for (int c = 0; c < ng; ++c)
+      for (int c = skipped; c < ng; ++c)
         for (int x = 6 + nk; x < rows; ++x) b.JF(c) += b.JL(x, c) * b.force(x);
     b.JF.tail(nk) = b.force.segment(6, nk);
     // deployment_model: thesis_appendage: Eq. (4.6)'s (m'/m) dT/dq_dot per deploying body, with the body's
@@ -212,14 +224,19 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
         if (cols[c] < n)
           for (int r = 0; r < na; ++r)
             b.JF(c) -= ownMassRate * b.MJJ(std::min(r, c), std::max(r, c)) * d.qdExt(cols[r]);
+    // The other columns: MJJ's entries off the root rows, the momentum and (with skipped root
+    // columns) the moment of momentum about O_c, o x (C MJ_V) + C MJ_Omega.
     S* mass = d.massExt.data();
     const int* index = b.massIndex.data();
     index += skipped * (skipped + 1) / 2;
-    for (int c = 0; c < na; ++c) {
+    for (int c = skipped; c < na; ++c) {
       d.forceExt(cols[c]) += b.JF(c);
-      if (c < skipped) continue;
-      for (int r = 0; r <= c; ++r) mass[*index++] += b.MJJ(r, c);
-      d.momentum.col(cols[c]).noalias() += b.C * b.MJ.col(c).template head<3>();
+      index += skipped;
+      for (int r = skipped; r <= c; ++r) mass[*index++] += b.MJJ(r, c);
+      const Vector3 linear = b.C * b.MJ.col(c).template head<3>();
+      d.momentum.col(cols[c]) += linear;
+      if (skipped)
+        d.angularColumns.col(cols[c]) += b.o.cross(linear) + b.C * b.MJ.col(c).template segment<3>(3);
     }
   }
   if (d.rootFromMoments) rootBlock(model, d);

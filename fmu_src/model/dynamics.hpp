@@ -52,7 +52,8 @@ template <class T> struct BodyStateT {
   double length = 0, lengthRate = 0;  // current length of a deploying body and its rate
   Vector3 sun;              // local direction cosines of the sun (Eq. 2.8)
   // Partial velocities are stored on the na columns of Model::activeColumns
-  // of the body (the others are zero).
+  // of the body (the others are zero); with DataT::rootFromMoments, on the
+  // root columns only B_c's (the others' are rigid turns, never formed).
   MatrixX<T> JL;            // (6+nz) x na: local partial velocities (V, Omega, zeta_dot)
   Eigen::Matrix<T, 3, Eigen::Dynamic> jointRotation;  // G Theta_p(a) of the joint, parent frame: 3 x n_p
   MatrixX<T> Mk, MJ;        // body mass matrix (local), its columns over zeta alone (body_forces.cpp), and Mk * JL
@@ -81,6 +82,11 @@ template <class S> struct DataT {
   // Over the extended coordinates (q, theta, slew angles), P = prescribedCount():
   MatrixX<S> massExt;         // (n+P)^2 mass matrix, centre-of-mass corrected
   Eigen::Matrix<S, 3, Eigen::Dynamic> momentum;  // 3 x (n+P): Σ ∫ partial velocities dm = M ∂v_cm/∂q_d
+  // If rootFromMoments: the couplings of the root columns, from every body's other columns
+  // (3 x (n+P): Σ ∫ r x partial velocities dm about O_c, F_c) and from its generalized forces
+  // (Σ o x (C f) + C tau, the forces' torque about O_c, F_c): rootBlock in dynamics.cpp.
+  Eigen::Matrix<S, 3, Eigen::Dynamic> angularColumns;
+  Vector3 rootTorque;
   Vector3 cmAccel0;           // Σ ∫ a0 dm
   Vector forceExt;            // (n+P) generalized forces, all but the acceleration terms
   Vector qdExt, qddExt;       // (q_d, theta_d, slew rates) and accelerations
