@@ -126,10 +126,11 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       Matrix3 R = j.rigidOrientation.cast<S>(), G = Matrix3::Identity();
       Vector3 omegaF = Vector3::Zero(), omegaFBias = Vector3::Zero();  // parent frame
       if (j.rotates) {  // the parent's shapes turn the joint (else th = 0, G = identity)
-        S cx, sx, cy, sy, cz, sz;
-        sinCos(th(0), sx, cx);
-        sinCos(th(1), sy, cy);
-        sinCos(th(2), sz, cz);
+        // An axis the shapes cannot turn about has th = +0 exactly: sin 0 = 0, cos 0 = 1.
+        S cx(1), sx(0), cy(1), sy(0), cz(1), sz(0);
+        if (j.turnsAbout[0]) sinCos(th(0), sx, cx);
+        if (j.turnsAbout[1]) sinCos(th(1), sy, cy);
+        if (j.turnsAbout[2]) sinCos(th(2), sz, cz);
         // Columns of the rate matrix of Rz Ry Rx: omega_F = gx th_x' + gy th_y' + gz th_z' (parent frame),
         // gx = Rz Ry e_x, gy = Rz e_y, gz = e_z.
         G << cz * cy, -sz, S(0), sz * cy, cz, S(0), -sy, S(0), S(1);

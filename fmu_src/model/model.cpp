@@ -64,6 +64,7 @@ Model::Model(const Spacecraft& spacecraft) : spacecraft_(spacecraft), orbit_(spa
     j.attachRotation = bodies_[b.parent].rotationShape(b.attach);
     j.rigidOrientation = orientationXYZ<double>(b.orientation);
     j.rotates = !j.attachRotation.isZero(0.0);
+    for (int a = 0; a < 3; ++a) j.turnsAbout[a] = !j.attachRotation.row(a).isZero(0.0);
   }
   // Eq. (2.12a): centre of mass of the undeformed spacecraft relative to O_c.
   std::vector<Eigen::Matrix3d> C(nb);

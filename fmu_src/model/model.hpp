@@ -20,6 +20,7 @@ struct Joint {
   Eigen::Matrix3Xd attachRotation;                   // Theta_parent(attach), 3 x n_parent
   Eigen::Matrix3d rigidOrientation = Eigen::Matrix3d::Identity();  // Eq. (2.30a)
   bool rotates = false;  // whether the parent's shapes turn the joint (attachRotation is not zero)
+  bool turnsAbout[3] = {false, false, false};  // whether they turn it about X, Y, Z (attachRotation's rows)
 };
 
 class Model {
