@@ -105,8 +105,12 @@ template <class S> void rootBlock(const Model& model, DataT<S>& d) {
     for (int a = 0; a <= b; ++a) d.massExt(column[a], column[b]) += t.col(a).dot(inertiaT.col(b));
     d.momentum.col(column[b]) += t.col(b).cross(first);
     d.forceExt(column[b]) += t.col(b).dot(d.rootTorque);
-    for (int c = 3; c < nc; ++c)
-      if (c != n) d.massExt(std::min(c, column[b]), std::max(c, column[b])) += t.col(b).dot(d.angularColumns.col(c));
+  }
+  for (int c = 3; c < nc; ++c) {  // the other columns, each with the four root columns
+    if (c == n) continue;
+    const Vec3<S> moment = d.angularColumns.col(c);
+    for (int b = 0; b < kRootColumns; ++b)
+      d.massExt(std::min(c, column[b]), std::max(c, column[b])) += t.col(b).dot(moment);
   }
 }
 
