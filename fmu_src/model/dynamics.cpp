@@ -214,7 +214,8 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     // JL^T force: on the modal columns the force's modal rows; on the root columns (skipped) the
     // force's torque about O_c.
     const int nk = bm.modeCount(), rows = 6 + bm.shapeCount(), ng = na - nk;
-    if (skipped) d.rootTorque += b.o.cross(b.C * b.force.template head<3>()) + b.C * b.force.template segment<3>(3);
+    if (skipped && k == 0) d.rootTorque += b.force.template segment<3>(3);  // B_c carries F_c: C = E, o = 0
+    else if (skipped) d.rootTorque += b.o.cross(b.C * b.force.template head<3>()) + b.C * b.force.template segment<3>(3);
     for (int c = skipped; c < ng; ++c) b.JF(c) = b.JL.col(c).template head<6>().dot(b.force.template head<6>());
     if (rows > 6 + nk)  // thermal and deployment rows
       for (int c = skipped; c < ng; ++c)

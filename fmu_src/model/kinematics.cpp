@@ -210,10 +210,11 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
 }
 
 // Body k adds ∫ (o + C u)(o + C u)^T dm = m o o^T + o (C S)^T + (C S) o^T + C N C^T = o h^T + h o^T + C N C^T
-// with h = m o / 2 + C S: symmetric, so its upper triangle, mirrored after the sum.
+// with h = m o / 2 + C S: symmetric, so its upper triangle, mirrored after the sum. B_c carries F_c
+// (C = E, o = 0): it adds its N.
 template <class S> Mat3<S> secondMoments(const Model& model, const DataT<S>& d) {
-  Mat3<S> moments = Mat3<S>::Zero();
-  for (int k = 0; k < model.bodyCount(); ++k) {
+  Mat3<S> moments = d.body[0].N;
+  for (int k = 1; k < model.bodyCount(); ++k) {
     const BodyStateT<S>& b = d.body[k];
     const double m = model.body(k).mass();
     const Vec3<S> h = (0.5 * m) * b.o + b.C * b.S;
