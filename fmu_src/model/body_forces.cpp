@@ -46,7 +46,7 @@ void rigidMass(double m, const Vec3<S>& s, const Mat3<S>& J, const Eigen::Matrix
 // column of Mk and MJJ a row of MJ or the modal mass. Rows of JL: 6 rigid
 // (V, Omega), nk modal, nx thermal and deployment. The first `skipped` columns
 // (the root's, when their rows and columns come from the second moments and the
-// moments of momentum: DataT::rootFromMoments) are left out of MJ and of MJJ's rows and columns.
+// moments of momentum: Model::rootFromMoments) are left out of MJ and of MJJ's rows and columns.
 
 template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b, int skipped) {
   const int nk = bm.modeCount(), rows = 6 + bm.shapeCount();

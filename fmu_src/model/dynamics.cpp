@@ -14,9 +14,6 @@ namespace orbiflex {
 template <class S> DataT<S>::DataT(const Model& model)
     : solver(model), solverFlexible(model.coordinateCount() - 3, 4) {
   const int n = model.coordinateCount(), nc = n + model.prescribedCount();
-  const Spacecraft& sc = model.spacecraft();
-  rootFromMoments = !(sc.thesisMassRate && sc.massRateScope == Spacecraft::MassRateScope::Appendage);
-  for (int k = 0; k < model.bodyCount(); ++k) rootFromMoments = rootFromMoments && model.body(k).thermalCount() == 0;
   body.resize(model.bodyCount());
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodyModel& bm = model.body(k);
@@ -88,7 +85,7 @@ double thesisAppendageRate(const Model& model, int k, const BodyStateT<S>& b) {
 
 // The root columns' rows and columns of the mass matrix (its upper triangle), their momentum
 // columns and their generalized forces, when every body moves on root column a at t_a x r
-// (DataT::rootFromMoments), t_a the column's angular velocity in F_c (E's columns and X_s: the
+// (Model::rootFromMoments), t_a the column's angular velocity in F_c (E's columns and X_s: the
 // root's partial velocities), instead of each body's share over its own columns:
 //   Σ ∫ (t_a x r).(t_b x r) dm = t_a^T I t_b,  I = tr(R) E - R,  Σ ∫ t_a x r dm = t_a x (M cm),
 // R = Σ ∫ r r^T dm about O_c (kinematics.hpp); with any other column c of partial velocities v_c,
@@ -177,7 +174,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
 
   d.massExt.setZero();
   d.momentum.setZero();
-  if (d.rootFromMoments) {
+  if (model.rootFromMoments()) {
     d.angularColumns.setZero();
     d.rootTorque.setZero();
   }
@@ -195,7 +192,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     // Kane projection on the columns the body's motion depends on.
     const std::vector<int>& cols = model.activeColumns(k);
     const int na = static_cast<int>(cols.size());
-    const int skipped = d.rootFromMoments ? kRootColumns : 0;  // the root columns (rootBlock below)
+    const int skipped = model.rootFromMoments() ? kRootColumns : 0;  // the root columns (rootBlock below)
     projectMassMatrix(bm, b, skipped);
     d.cmAccel0 += bodyForce(bm, b, d.l, d.cm, d.orbit.muOverR3);
     const BodySpec& spec = model.spacecraft().bodies[k];
@@ -244,7 +241,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
         d.angularColumns.col(cols[c]) += b.o.cross(linear) + b.C * b.MJ.col(c).template segment<3>(3);
     }
   }
-  if (d.rootFromMoments) rootBlock(model, d);
+  if (model.rootFromMoments()) rootBlock(model, d);
   // Kinetic energy relative to the moving centre of mass: subtract the motion
   // of C^f (DESIGN §4.2), i.e. a point mass -M at the centre of mass.
   const int nc = static_cast<int>(d.massExt.cols());

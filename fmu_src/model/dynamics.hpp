@@ -52,7 +52,7 @@ template <class T> struct BodyStateT {
   double length = 0, lengthRate = 0;  // current length of a deploying body and its rate
   Vector3 sun;              // local direction cosines of the sun (Eq. 2.8)
   // Partial velocities are stored on the na columns of Model::activeColumns
-  // of the body (the others are zero); with DataT::rootFromMoments, on the
+  // of the body (the others are zero); with Model::rootFromMoments, on the
   // root columns only B_c's (the others' are rigid turns, never formed).
   MatrixX<T> JL;            // (6+nz) x na: local partial velocities (V, Omega, zeta_dot)
   Eigen::Matrix<T, 3, Eigen::Dynamic> jointRotation;  // G Theta_p(a) of the joint, parent frame: 3 x n_p
@@ -74,15 +74,10 @@ template <class S> struct DataT {
   explicit DataT(const Model& model);
 
   std::vector<BodyStateT<S>> body;
-  // Whether the mass matrix's block on the root columns and their momentum come from the second
-  // moments of the whole tree (dynamics.cpp: rootBlock) rather than body by body: when every body's
-  // partial velocities on them are those of a rigid turn, t x r (no thermal rows, whose amplitudes
-  // turn with the sun; no per-body generalized momenta for deployment_model: thesis_appendage).
-  bool rootFromMoments;
   // Over the extended coordinates (q, theta, slew angles), P = prescribedCount():
   MatrixX<S> massExt;         // (n+P)^2 mass matrix, centre-of-mass corrected
   Eigen::Matrix<S, 3, Eigen::Dynamic> momentum;  // 3 x (n+P): Σ ∫ partial velocities dm = M ∂v_cm/∂q_d
-  // If rootFromMoments: the couplings of the root columns, from every body's other columns
+  // If Model::rootFromMoments: the couplings of the root columns, from every body's other columns
   // (3 x (n+P): Σ ∫ r x partial velocities dm about O_c, F_c) and from its generalized forces
   // (Σ o x (C f) + C tau, the forces' torque about O_c, F_c): rootBlock in dynamics.cpp.
   Eigen::Matrix<S, 3, Eigen::Dynamic> angularColumns;
@@ -114,7 +109,7 @@ template <class S> struct DataT {
   // with a quaternion) and its rate
   Matrix3 attitudeMatrix, E, Edot;
   Vector3 l, sun, cm;                         // sun: F_c components
-  Matrix3 secondMoments;                      // Σ ∫ r r^T dm about O_c, F_c (if rootFromMoments)
+  Matrix3 secondMoments;                      // Σ ∫ r r^T dm about O_c, F_c (if Model::rootFromMoments)
   Eigen::VectorXd slewAngle;                  // per slewing body
   // Environment (issue 12): the instant's state, and the loads' resultants in F_c
   // (forces; torques about O_c, then about C^f after the evaluation).

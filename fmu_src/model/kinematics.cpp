@@ -162,9 +162,9 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       if (j.rotates) b.jointRotation.noalias() = G.lazyProduct(j.attachRotation);
       // Over the parent's general columns its modal rows of JL are zero (its thermal and deployment
       // rows are not); over its own modal columns its JL is the unit vector of the mode. The root
-      // columns are left out when the equations take them from the moments (DataT::rootFromMoments).
+      // columns are left out when the equations take them from the moments (Model::rootFromMoments).
       const int nkp = model.body(j.parent).modeCount(), ngp = na - nkp;
-      for (int c = d.rootFromMoments ? kRootColumns : 0; c < ngp; ++c) {
+      for (int c = model.rootFromMoments() ? kRootColumns : 0; c < ngp; ++c) {
         const S* parent = &p.JL(0, c);  // a column: V, Omega, zeta_dot rows
         Vector3 v(parent[0], parent[1], parent[2]), w(parent[3], parent[4], parent[5]);
         v += w.cross(xLocal);

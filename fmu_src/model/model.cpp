@@ -37,10 +37,13 @@ Model::Model(const Spacecraft& spacecraft) : spacecraft_(spacecraft), orbit_(spa
     offset_.push_back(n_);
     n_ += bodies_.back().modeCount();
     totalMass_ += bodies_.back().mass();
+    rootFromMoments_ = rootFromMoments_ && bodies_.back().thermalCount() == 0;
     slews_.push_back(b.slew.active ? SlewProfile(b.slew) : SlewProfile());
     if (b.slew.active) slewBodies_.push_back(k);
     if (b.deploy.active) deployBodies_.push_back(k);
   }
+  using Scope = Spacecraft::MassRateScope;
+  rootFromMoments_ = rootFromMoments_ && !(spacecraft_.thesisMassRate && spacecraft_.massRateScope == Scope::Appendage);
   slewColumn_.assign(nb, -1);
   deployColumn_.assign(nb, -1);
   for (std::size_t s = 0; s < slewBodies_.size(); ++s) slewColumn_[slewBodies_[s]] = n_ + 1 + static_cast<int>(s);

@@ -60,6 +60,12 @@ class Model {
   const Joint& joint(int k) const { return joints_[k]; }
   int offset(int k) const { return offset_[k]; }  // first modal coordinate of body k in q
   const std::vector<int>& treeOrder() const { return order_; }  // parents before children
+  // Whether the mass matrix's block on the root columns (pitch, roll, yaw, theta) and their momentum
+  // come from the second moments of the whole tree (dynamics.cpp: rootBlock) rather than body by body:
+  // when every body's partial velocities on them are those of a rigid turn, t x r (no thermal rows,
+  // whose amplitudes turn with the sun; no per-body generalized momenta for deployment_model:
+  // thesis_appendage).
+  bool rootFromMoments() const { return rootFromMoments_; }
   double totalMass() const { return totalMass_; }
   const Eigen::Vector3d& undeformedCentreOfMass() const { return cm0_; }  // C^i_cm, F_c
   const Orbit& orbit() const { return orbit_; }
@@ -76,6 +82,7 @@ class Model {
   std::vector<SlewProfile> slews_;
   std::vector<std::vector<int>> active_;
   int n_ = 3;
+  bool rootFromMoments_ = true;
   double totalMass_ = 0;
   Eigen::Vector3d cm0_ = Eigen::Vector3d::Zero();
 };

@@ -6,15 +6,14 @@ namespace orbiflex {
 // What only the outputs need, from the last evaluation: the derivatives need none of it.
 template <class S> void outputQuantities(const Model& model, DataT<S>& d) {
   using Vector3 = Vec3<S>;
-  using Matrix3 = Mat3<S>;
   if (d.outputsValid) return;
   d.outputsValid = true;
   const int n = model.coordinateCount();
   const double M = model.totalMass();
   // Second moments about the centre of mass (those about O_c kept by the evaluation when it used them).
-  d.Nsys = d.rootFromMoments ? d.secondMoments : secondMoments(model, d);
+  d.Nsys = model.rootFromMoments() ? d.secondMoments : secondMoments(model, d);
   d.Nsys -= M * d.cm * d.cm.transpose();
-  d.inertiaSys = d.Nsys.trace() * Matrix3::Identity() - d.Nsys;  // Eq. (2.36)
+  d.inertiaSys = inertiaOf(d.Nsys);
 
   // Momenta of every body (local: linear, and angular about its origin, MJ's rows (V, Omega)
   // times the speeds), summed in F_c about O_c; the angular momentum then about the centre of
@@ -22,7 +21,7 @@ template <class S> void outputQuantities(const Model& model, DataT<S>& d) {
   d.linearMomentum.setZero();
   d.angularMomentum.setZero();
   d.potentialElastic = 0;
-  const int skipped = d.rootFromMoments ? kRootColumns : 0;  // MJ is not formed on these (projectMassMatrix)
+  const int skipped = model.rootFromMoments() ? kRootColumns : 0;  // MJ is not formed on these (projectMassMatrix)
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodyStateT<S>& b = d.body[k];
     const std::vector<int>& cols = model.activeColumns(k);
@@ -33,7 +32,7 @@ template <class S> void outputQuantities(const Model& model, DataT<S>& d) {
     d.angularMomentum += b.o.cross(linear) + b.C * p.template tail<3>();
     d.potentialElastic += b.elasticEnergy;
   }
-  if (d.rootFromMoments) {  // the root columns' share: at the angular velocity w they give, Σ ∫ w x r dm
+  if (model.rootFromMoments()) {  // the root columns' share: at the angular velocity w they give, Σ ∫ w x r dm
     // = w x (M cm) and Σ ∫ r x (w x r) dm = (tr(R) E - R) w with R = Σ ∫ r r^T dm about O_c
     const Vector3 w = d.body[0].JL.template block<3, kRootColumns>(3, 0) *
                       Eigen::Matrix<S, kRootColumns, 1>(d.qdExt(0), d.qdExt(1), d.qdExt(2), d.qdExt(n));
