@@ -50,7 +50,7 @@ template <class T> struct BodyStateT {
   VectorX<T> zeta, zetaDot, zetaAcc0;  // deformation, its rate, its acceleration with q_dd = 0
   ShapeIntegrals integrals;  // current shape integrals of a deploying body
   double length = 0, lengthRate = 0;  // current length of a deploying body and its rate
-  Vector3 sun;              // local direction cosines of the sun (Eq. 2.8)
+  Vector3 sun;              // local direction cosines of the sun (Eq. 2.8), if Model::facesSun
   // Partial velocities are stored on the na columns of Model::activeColumns
   // of the body (the others are zero); with Model::rootFromMoments, on the
   // root columns only B_c's (the others' are rigid turns, never formed).

@@ -84,6 +84,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
                      const Eigen::Ref<const VectorX<S>>& qd) {
   using Vector3 = Vec3<S>;
   using Matrix3 = Mat3<S>;
+  using Vector6 = Eigen::Matrix<S, 6, 1>;
   const int n = model.coordinateCount();
   const Matrix3& E = d.E;
   const Vector3 attitudeRate = qd.template head<3>(), omegaRel = E * attitudeRate;
@@ -109,21 +110,20 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       const BodyStateT<S>& p = d.body[j.parent];
       const int np = model.body(j.parent).shapeCount();
       const int na = static_cast<int>(model.activeColumns(j.parent).size());
-      // The attach point's displacement x - a and the joint's turn th (parent frame) with their rates.
-      Vector3 xLocal = j.attach, jointVelLocal = Vector3::Zero(), jointAccLocal = Vector3::Zero();
-      Vector3 th = Vector3::Zero(), thd = Vector3::Zero(), thAcc = Vector3::Zero();
+      // The attach point's displacement x - a and the joint's turn th (parent frame) with their rates,
+      // one pass over the parent's shapes at a (Joint::attachShapes: displacement over turn).
+      Vector6 xth, xthDot = Vector6::Zero(), xthAcc = Vector6::Zero();
+      xth << j.attach, 0.0, 0.0, 0.0;  // (x, th)
       for (int s = 0; s < np; ++s) {
-        const auto phi = j.attachDisplacement.col(s);
-        xLocal += p.zeta(s) * phi;
-        jointVelLocal += p.zetaDot(s) * phi;
-        jointAccLocal += p.zetaAcc0(s) * phi;
-        if (!j.rotates) continue;
-        const auto theta = j.attachRotation.col(s);
-        th += p.zeta(s) * theta;
-        thd += p.zetaDot(s) * theta;
-        thAcc += p.zetaAcc0(s) * theta;
+        const auto shape = j.attachShapes.col(s);
+        xth += p.zeta(s) * shape;
+        xthDot += p.zetaDot(s) * shape;
+        xthAcc += p.zetaAcc0(s) * shape;
       }
-      Matrix3 R = j.rigidOrientation.cast<S>(), G = Matrix3::Identity();
+      const Vector3 xLocal = xth.template head<3>(), jointVelLocal = xthDot.template head<3>(),
+                    jointAccLocal = xthAcc.template head<3>();
+      const Vector3 th = xth.template tail<3>(), thd = xthDot.template tail<3>(), thAcc = xthAcc.template tail<3>();
+      Matrix3 R = j.rigidOrientation.cast<S>();
       Vector3 omegaF = Vector3::Zero(), omegaFBias = Vector3::Zero();  // parent frame
       if (j.rotates) {  // the parent's shapes turn the joint (else th = 0, G = identity)
         // An axis the shapes cannot turn about has th = +0 exactly: sin 0 = 0, cos 0 = 1.
@@ -133,6 +133,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
         if (j.turnsAbout[2]) sinCos(th(2), sz, cz);
         // Columns of the rate matrix of Rz Ry Rx: omega_F = gx th_x' + gy th_y' + gz th_z' (parent frame),
         // gx = Rz Ry e_x, gy = Rz e_y, gz = e_z.
+        Matrix3 G;
         G << cz * cy, -sz, S(0), sz * cy, cz, S(0), -sy, S(0), S(1);
         Matrix3 turn;  // Rz(th_z) Ry(th_y) Rx(th_x)
         turn << cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx,  //
@@ -142,24 +143,24 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
         const Vector3 wz = G.col(2) * thd(2), wzy = wz + G.col(1) * thd(1);
         omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0)) + G * thAcc;
         R = turn * R;
+        // The parent's deformation rates turn the joint at G Theta_p(a) (parent frame).
+        for (int s = 0; s < np; ++s) b.jointRotation.col(s).noalias() = G * j.attachRotation().col(s);
       }
       const int col = model.slewColumn(k);
       if (col >= 0) R = R * rotAxis(model.spacecraft().bodies[k].slew.axis, d.slewAngle(col - n - 1));
-      const Matrix3 Rt = R.transpose();
-      b.V.noalias() = Rt * (p.V + p.W.cross(xLocal) + jointVelLocal);
+      const auto Rt = R.transpose();
+      const Vector3 wx = p.W.cross(xLocal);
+      b.V.noalias() = Rt * (p.V + wx + jointVelLocal);
       b.W.noalias() = Rt * (p.W + omegaF);
-      b.A0.noalias() = Rt * (p.A0 + p.alpha0.cross(xLocal) + p.W.cross(p.W.cross(xLocal)) + 2.0 * p.W.cross(jointVelLocal) +
-                             jointAccLocal);
+      b.A0.noalias() = Rt * (p.A0 + p.alpha0.cross(xLocal) + p.W.cross(wx + 2.0 * jointVelLocal) + jointAccLocal);
       b.alpha0.noalias() = Rt * (p.alpha0 + p.W.cross(omegaF) + omegaFBias);
       if (col >= 0) {  // prescribed rotation about the body's own axis (Eq. 2.1's mu) at the slew rate
         const Vector3 e = Vector3::Unit(model.spacecraft().bodies[k].slew.axis) * d.qdExt(col);
         b.alpha0 += b.W.cross(e);
         b.W += e;
       }
-      b.C = p.C * R;
+      b.C.noalias() = p.C * R;
       b.o = p.o + p.C * xLocal;
-      // The parent's deformation rates turn the joint at G Theta_p(a) (parent frame).
-      if (j.rotates) b.jointRotation.noalias() = G.lazyProduct(j.attachRotation);
       // Over the parent's general columns its modal rows of JL are zero (its thermal and deployment
       // rows are not); over its own modal columns its JL is the unit vector of the mode. The root
       // columns are left out when the equations take them from the moments (Model::rootFromMoments).
@@ -168,7 +169,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
         const S* parent = &p.JL(0, c);  // a column: V, Omega, zeta_dot rows
         Vector3 v(parent[0], parent[1], parent[2]), w(parent[3], parent[4], parent[5]);
         v += w.cross(xLocal);
-        for (int s = nkp; s < np; ++s) v += parent[6 + s] * j.attachDisplacement.col(s);
+        for (int s = nkp; s < np; ++s) v += parent[6 + s] * j.attachDisplacement().col(s);
         if (j.rotates)
           for (int s = nkp; s < np; ++s) w += parent[6 + s] * b.jointRotation.col(s);
         S* own = &b.JL(0, c);
@@ -177,11 +178,11 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       }
       for (int r = 0; r < nkp; ++r) {
         S* own = &b.JL(0, ngp + r);
-        Eigen::Map<Vector3>(own).noalias() = Rt * j.attachDisplacement.col(r);
+        Eigen::Map<Vector3>(own).noalias() = Rt * j.attachDisplacement().col(r);
         if (j.rotates) Eigen::Map<Vector3>(own + 3).noalias() = Rt * b.jointRotation.col(r);
       }
     }
-    b.sun.noalias() = b.C.transpose() * d.sun;
+    if (model.facesSun(k)) b.sun.noalias() = b.C.transpose() * d.sun;
     for (int r = 0; r < nk; ++r) {
       b.zeta(r) = q(model.configurationOffset(k) + r);
       b.zetaDot(r) = qd(model.offset(k) + r);

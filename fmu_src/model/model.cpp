@@ -38,6 +38,7 @@ Model::Model(const Spacecraft& spacecraft) : spacecraft_(spacecraft), orbit_(spa
     n_ += bodies_.back().modeCount();
     totalMass_ += bodies_.back().mass();
     rootFromMoments_ = rootFromMoments_ && bodies_.back().thermalCount() == 0;
+    facesSun_.push_back(bodies_.back().thermalCount() > 0 || (environmentActive() && b.surface.active));
     slews_.push_back(b.slew.active ? SlewProfile(b.slew) : SlewProfile());
     if (b.slew.active) slewBodies_.push_back(k);
     if (b.deploy.active) deployBodies_.push_back(k);
@@ -63,11 +64,11 @@ Model::Model(const Spacecraft& spacecraft) : spacecraft_(spacecraft), orbit_(spa
     Joint& j = joints_[k];
     j.parent = b.parent;
     j.attach = b.attach;
-    j.attachDisplacement = bodies_[b.parent].displacementShape(b.attach);
-    j.attachRotation = bodies_[b.parent].rotationShape(b.attach);
+    j.attachShapes.resize(6, bodies_[b.parent].shapeCount());
+    j.attachShapes << bodies_[b.parent].displacementShape(b.attach), bodies_[b.parent].rotationShape(b.attach);
     j.rigidOrientation = orientationXYZ<double>(b.orientation);
-    j.rotates = !j.attachRotation.isZero(0.0);
-    for (int a = 0; a < 3; ++a) j.turnsAbout[a] = !j.attachRotation.row(a).isZero(0.0);
+    j.rotates = !j.attachRotation().isZero(0.0);
+    for (int a = 0; a < 3; ++a) j.turnsAbout[a] = !j.attachRotation().row(a).isZero(0.0);
   }
   // Eq. (2.12a): centre of mass of the undeformed spacecraft relative to O_c.
   std::vector<Eigen::Matrix3d> C(nb);

@@ -16,8 +16,9 @@ namespace orbiflex {
 struct Joint {
   int parent = -1;
   Eigen::Vector3d attach = Eigen::Vector3d::Zero();  // undeformed, parent frame
-  Eigen::Matrix3Xd attachDisplacement;               // Phi_parent(attach), 3 x n_parent
-  Eigen::Matrix3Xd attachRotation;                   // Theta_parent(attach), 3 x n_parent
+  Eigen::Matrix<double, 6, Eigen::Dynamic> attachShapes;  // Phi_parent(attach) over Theta_parent(attach), 6 x n_parent
+  auto attachDisplacement() const { return attachShapes.topRows<3>(); }  // Phi_parent(attach)
+  auto attachRotation() const { return attachShapes.bottomRows<3>(); }   // Theta_parent(attach)
   Eigen::Matrix3d rigidOrientation = Eigen::Matrix3d::Identity();  // Eq. (2.30a)
   bool rotates = false;  // whether the parent's shapes turn the joint (attachRotation is not zero)
   bool turnsAbout[3] = {false, false, false};  // whether they turn it about X, Y, Z (attachRotation's rows)
@@ -60,6 +61,9 @@ class Model {
   const Joint& joint(int k) const { return joints_[k]; }
   int offset(int k) const { return offset_[k]; }  // first modal coordinate of body k in q
   const std::vector<int>& treeOrder() const { return order_; }  // parents before children
+  // Whether the sun acts on body k through its thermal shapes or its surface loads: only these
+  // bodies' local sun direction (BodyStateT::sun) is formed.
+  bool facesSun(int k) const { return facesSun_[k]; }
   // Whether the mass matrix's block on the root columns (pitch, roll, yaw, theta) and their momentum
   // come from the second moments of the whole tree (dynamics.cpp: rootBlock) rather than body by body:
   // when every body's partial velocities on them are those of a rigid turn, t x r (no thermal rows,
@@ -81,6 +85,7 @@ class Model {
   std::vector<int> offset_, order_, slewColumn_, slewBodies_, deployColumn_, deployBodies_;
   std::vector<SlewProfile> slews_;
   std::vector<std::vector<int>> active_;
+  std::vector<bool> facesSun_;
   int n_ = 3;
   bool rootFromMoments_ = true;
   double totalMass_ = 0;

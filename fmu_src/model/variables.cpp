@@ -506,7 +506,7 @@ S outputValue(const Model& model, const DataT<S>& d, const Variable& v) {
       const BodyModel& bm = model.body(0);
       return bm.originShape().row(v.i).head(bm.modeCount()).dot(d.qdd.segment(model.offset(0), bm.modeCount())) / kMicroG;
     }
-    case OutputKind::SunCosine: return d.body[v.index].sun(v.i);
+    case OutputKind::SunCosine: return d.body[v.index].C.col(v.i).dot(d.sun);  // (C^T sun)_i, Eq. (2.8)
     case OutputKind::FltMass: return d.fltMass(v.i, v.j);
     case OutputKind::AngularMomentum: return d.angularMomentum(v.i);
     case OutputKind::DeployLength: return d.body[v.index].length;

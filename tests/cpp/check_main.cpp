@@ -103,8 +103,8 @@ void bodyFrames(const Model& model, const OrbitAD& orb, const VecS<S>& q, const 
       const int np = model.body(j.parent).shapeCount();
       Vec3<S> s = j.attach.cast<S>(), th = Vec3<S>::Zero();
       for (int r = 0; r < np; ++r) {
-        s += j.attachDisplacement.col(r).cast<S>() * zeta[j.parent](r);
-        th += j.attachRotation.col(r).cast<S>() * zeta[j.parent](r);
+        s += j.attachDisplacement().col(r).cast<S>() * zeta[j.parent](r);
+        th += j.attachRotation().col(r).cast<S>() * zeta[j.parent](r);
       }
       o[k] = o[j.parent] + C[j.parent] * s;
       C[k] = C[j.parent] * rotZ(th(2)) * rotY(th(1)) * rotX(th(0)) * j.rigidOrientation.cast<S>();
