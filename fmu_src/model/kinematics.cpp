@@ -123,9 +123,11 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       const Vector3 xLocal = xth.template head<3>(), jointVelLocal = xthDot.template head<3>(),
                     jointAccLocal = xthAcc.template head<3>();
       const Vector3 th = xth.template tail<3>(), thd = xthDot.template tail<3>(), thAcc = xthAcc.template tail<3>();
+      // The frame's angular velocity and its acceleration with q_dd = 0 (parent frame): the parent's,
+      // and the joint's turn if the parent's shapes turn it (else th = 0, R = R_k).
+      Vector3 omega = p.W, omegaAcc0 = p.alpha0;
       Matrix3 R = j.rigidOrientation.cast<S>();
-      Vector3 omegaF = Vector3::Zero(), omegaFBias = Vector3::Zero();  // parent frame
-      if (j.rotates) {  // the parent's shapes turn the joint (else th = 0, G = identity)
+      if (j.rotates) {
         // An axis the shapes cannot turn about has th = +0 exactly: sin 0 = 0, cos 0 = 1.
         S cx(1), sx(0), cy(1), sy(0), cz(1), sz(0);
         if (j.turnsAbout[0]) sinCos(th(0), sx, cx);
@@ -139,9 +141,11 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
         turn << cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx,  //
             sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx,     //
             -sy, cy * sx, cy * cx;
-        omegaF = G * thd;
+        const Vector3 omegaF = G * thd;
         const Vector3 wz = G.col(2) * thd(2), wzy = wz + G.col(1) * thd(1);
-        omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0)) + G * thAcc;
+        const Vector3 omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0)) + G * thAcc;
+        omega += omegaF;
+        omegaAcc0 = p.alpha0 + p.W.cross(omegaF) + omegaFBias;
         R = turn * R;
         // The parent's deformation rates turn the joint at G Theta_p(a) (parent frame).
         for (int s = 0; s < np; ++s) b.jointRotation.col(s).noalias() = G * j.attachRotation().col(s);
@@ -151,9 +155,9 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       const auto Rt = R.transpose();
       const Vector3 wx = p.W.cross(xLocal);
       b.V.noalias() = Rt * (p.V + wx + jointVelLocal);
-      b.W.noalias() = Rt * (p.W + omegaF);
+      b.W.noalias() = Rt * omega;
       b.A0.noalias() = Rt * (p.A0 + p.alpha0.cross(xLocal) + p.W.cross(wx + 2.0 * jointVelLocal) + jointAccLocal);
-      b.alpha0.noalias() = Rt * (p.alpha0 + p.W.cross(omegaF) + omegaFBias);
+      b.alpha0.noalias() = Rt * omegaAcc0;
       if (col >= 0) {  // prescribed rotation about the body's own axis (Eq. 2.1's mu) at the slew rate
         const Vector3 e = Vector3::Unit(model.spacecraft().bodies[k].slew.axis) * d.qdExt(col);
         b.alpha0 += b.W.cross(e);
