@@ -41,7 +41,8 @@ template <class T> struct BodyStateT {
   using Matrix3 = Eigen::Matrix<T, 3, 3>;
   Matrix3 C;                // body frame -> F_c
   Vector3 o;                // frame origin relative to O_c
-  Vector3 V, W;             // local: inertial velocity of the origin, inertial angular velocity
+  Vector3 W;                // local: inertial angular velocity (the origin's velocity is not needed: the
+                            // kinetic terms come from the partial velocities JL and the accelerations below)
   Vector3 A0, alpha0;       // local: their accelerations with q_dd = theta_dd = 0
   Vector3 S;                // local ∫ u dm, u = rho + Phi eta
   Matrix3 N;                // local ∫ u u^T dm

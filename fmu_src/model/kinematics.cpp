@@ -72,8 +72,9 @@ template <class S> void deploymentRates(const Model& model, int k, const BodyMod
 // (Eq. 2.2; with a quaternion E = identity and alpha_d = omega relative to F_s). Child k of p at the attach point a:
 //   o_k = o_p + C_p x,  x = a + Phi_p(a) zeta_p                          (Eq. 2.9)
 //   C_k = C_p R,  R = Rz(th_z) Ry(th_y) Rx(th_x) R_k Rslew(mu),  th = Theta_p(a) zeta_p  (Eqs. 2.30-2.32)
-// with the velocities and the velocity-dependent parts of the accelerations in
-// the body's own frame (R^T of the parent's). The local partial velocities
+// with the angular velocity and the velocity-dependent parts of the accelerations
+// in the body's own frame (R^T of the parent's; the origin's velocity itself is
+// never needed). The local partial velocities
 // over the parent's columns (the first of the body's, Model::activeColumns)
 // follow from the parent's local ones (V_p, W_p, Z_p):
 //   V_k = R^T (V_p + W_p x x + Phi_p(a) Z_p),  W_k = R^T (W_p + G Theta_p(a) Z_p);
@@ -100,7 +101,6 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       b.o.setZero();
       b.JL.template block<3, 3>(3, 0) = E;
       b.JL.template block<3, 1>(3, 3) = normal;  // theta_d about X_s (E's first column in Euler angles)
-      b.V.setZero();
       b.W = omegaRel + thetaDot * normal;
       b.A0.setZero();
       // d(X_s)/dt in F_c = X_s x omega_rel
@@ -154,7 +154,6 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       if (col >= 0) R = R * rotAxis(model.spacecraft().bodies[k].slew.axis, d.slewAngle(col - n - 1));
       const auto Rt = R.transpose();
       const Vector3 wx = p.W.cross(xLocal);
-      b.V.noalias() = Rt * (p.V + wx + jointVelLocal);
       b.W.noalias() = Rt * omega;
       b.A0.noalias() = Rt * (p.A0 + p.alpha0.cross(xLocal) + p.W.cross(wx + 2.0 * jointVelLocal) + jointAccLocal);
       b.alpha0.noalias() = Rt * omegaAcc0;
