@@ -111,15 +111,17 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       const int np = model.body(j.parent).shapeCount();
       const int na = static_cast<int>(model.activeColumns(j.parent).size());
       // The attach point's displacement x - a and the joint's turn th (parent frame) with their rates,
-      // one pass over the parent's shapes at a (Joint::attachShapes: displacement over turn).
+      // one pass over the parent's shapes at a (Joint::attachShapes: displacement over turn); with
+      // q_dd = 0 only the parent's thermal and deployment shapes accelerate (its modal zetaAcc0 are 0).
+      const int nkp = model.body(j.parent).modeCount();
       Vector6 xth, xthDot = Vector6::Zero(), xthAcc = Vector6::Zero();
       xth << j.attach, 0.0, 0.0, 0.0;  // (x, th)
       for (int s = 0; s < np; ++s) {
         const auto shape = j.attachShapes.col(s);
         xth += p.zeta(s) * shape;
         xthDot += p.zetaDot(s) * shape;
-        xthAcc += p.zetaAcc0(s) * shape;
       }
+      for (int s = nkp; s < np; ++s) xthAcc += p.zetaAcc0(s) * j.attachShapes.col(s);
       const Vector3 xLocal = xth.template head<3>(), jointVelLocal = xthDot.template head<3>(),
                     jointAccLocal = xthAcc.template head<3>();
       const Vector3 th = xth.template tail<3>(), thd = xthDot.template tail<3>(), thAcc = xthAcc.template tail<3>();
@@ -146,7 +148,8 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
         const Vector3 omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0)) + G * thAcc;
         omega += omegaF;
         omegaAcc0 = p.alpha0 + p.W.cross(omegaF) + omegaFBias;
-        R = turn * R;
+        if (j.aligned) R = turn;
+        else R = turn * R;
         // The parent's deformation rates turn the joint at G Theta_p(a) (parent frame).
         for (int s = 0; s < np; ++s) b.jointRotation.col(s).noalias() = G * j.attachRotation().col(s);
       }
@@ -167,7 +170,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       // Over the parent's general columns its modal rows of JL are zero (its thermal and deployment
       // rows are not); over its own modal columns its JL is the unit vector of the mode. The root
       // columns are left out when the equations take them from the moments (Model::rootFromMoments).
-      const int nkp = model.body(j.parent).modeCount(), ngp = na - nkp;
+      const int ngp = na - nkp;
       for (int c = model.rootFromMoments() ? kRootColumns : 0; c < ngp; ++c) {
         const S* parent = &p.JL(0, c);  // a column: V, Omega, zeta_dot rows
         Vector3 v(parent[0], parent[1], parent[2]), w(parent[3], parent[4], parent[5]);

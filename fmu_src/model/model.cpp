@@ -67,6 +67,7 @@ Model::Model(const Spacecraft& spacecraft) : spacecraft_(spacecraft), orbit_(spa
     j.attachShapes.resize(6, bodies_[b.parent].shapeCount());
     j.attachShapes << bodies_[b.parent].displacementShape(b.attach), bodies_[b.parent].rotationShape(b.attach);
     j.rigidOrientation = orientationXYZ<double>(b.orientation);
+    j.aligned = j.rigidOrientation == Eigen::Matrix3d::Identity();
     j.rotates = !j.attachRotation().isZero(0.0);
     for (int a = 0; a < 3; ++a) j.turnsAbout[a] = !j.attachRotation().row(a).isZero(0.0);
   }

@@ -20,6 +20,7 @@ struct Joint {
   auto attachDisplacement() const { return attachShapes.topRows<3>(); }  // Phi_parent(attach)
   auto attachRotation() const { return attachShapes.bottomRows<3>(); }   // Theta_parent(attach)
   Eigen::Matrix3d rigidOrientation = Eigen::Matrix3d::Identity();  // Eq. (2.30a)
+  bool aligned = true;   // whether rigidOrientation is the identity (the parent's axes but for the turn)
   bool rotates = false;  // whether the parent's shapes turn the joint (attachRotation is not zero)
   bool turnsAbout[3] = {false, false, false};  // whether they turn it about X, Y, Z (attachRotation's rows)
 };
