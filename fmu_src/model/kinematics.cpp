@@ -145,7 +145,8 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
             -sy, cy * sx, cy * cx;
         const Vector3 omegaF = G * thd;
         const Vector3 wz = G.col(2) * thd(2), wzy = wz + G.col(1) * thd(1);
-        const Vector3 omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0)) + G * thAcc;
+        Vector3 omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0));
+        if (nkp < np) omegaFBias += G * thAcc;  // the parent's thermal and deployment shapes accelerate
         omega += omegaF;
         omegaAcc0 = p.alpha0 + p.W.cross(omegaF) + omegaFBias;
         if (j.aligned) R = turn;
