@@ -108,8 +108,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
     } else {
       const Joint& j = model.joint(k);
       const BodyStateT<S>& p = d.body[j.parent];
-      const int np = model.body(j.parent).shapeCount();
-      const int na = static_cast<int>(model.activeColumns(j.parent).size());
+      const int np = static_cast<int>(j.attachShapes.cols()), na = static_cast<int>(p.JL.cols());  // its shapes, columns
       // The attach point's displacement x - a and the joint's turn th (parent frame) with their rates,
       // one pass over the parent's shapes at a (Joint::attachShapes: displacement over turn); with
       // q_dd = 0 only the parent's thermal and deployment shapes accelerate (its modal zetaAcc0 are 0).

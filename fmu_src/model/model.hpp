@@ -86,7 +86,7 @@ class Model {
   std::vector<int> offset_, order_, slewColumn_, slewBodies_, deployColumn_, deployBodies_;
   std::vector<SlewProfile> slews_;
   std::vector<std::vector<int>> active_;
-  std::vector<bool> facesSun_;
+  std::vector<char> facesSun_;  // read in every evaluation: bytes, not vector<bool>'s bits
   int n_ = 3;
   bool rootFromMoments_ = true;
   double totalMass_ = 0;
