@@ -127,7 +127,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       // The frame's angular velocity and its acceleration with q_dd = 0 (parent frame): the parent's,
       // and the joint's turn if the parent's shapes turn it (else th = 0, R = R_k).
       Vector3 omega = p.W, omegaAcc0 = p.alpha0;
-      Matrix3 R = j.rigidOrientation.cast<S>();
+      Matrix3 R;  // Rz(th_z) Ry(th_y) Rx(th_x) R_k (Eq. 2.30), then the slew
       if (j.rotates) {
         // An axis the shapes cannot turn about has th = +0 exactly: sin 0 = 0, cos 0 = 1.
         S cx(1), sx(0), cy(1), sy(0), cz(1), sz(0);
@@ -149,9 +149,11 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
         omega += omegaF;
         omegaAcc0 = p.alpha0 + p.W.cross(omegaF) + omegaFBias;
         if (j.aligned) R = turn;
-        else R = turn * R;
+        else R.noalias() = turn * j.rigidOrientation.cast<S>();
         // The parent's deformation rates turn the joint at G Theta_p(a) (parent frame).
         for (int s = 0; s < np; ++s) b.jointRotation.col(s).noalias() = G * j.attachRotation().col(s);
+      } else {
+        R = j.rigidOrientation.cast<S>();
       }
       const int col = model.slewColumn(k);
       if (col >= 0) R = R * rotAxis(model.spacecraft().bodies[k].slew.axis, d.slewAngle(col - n - 1));
