@@ -108,7 +108,8 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
     } else {
       const Joint& j = model.joint(k);
       const BodyStateT<S>& p = d.body[j.parent];
-      const int np = static_cast<int>(j.attachShapes.cols()), na = static_cast<int>(p.JL.cols());  // its shapes, columns
+      // The parent's shapes and columns.
+      const int np = static_cast<int>(j.attachShapes.cols()), na = static_cast<int>(p.JL.cols());
       // The attach point's displacement x - a and the joint's turn th (parent frame) with their rates,
       // one pass over the parent's shapes at a (Joint::attachShapes: displacement over turn); with
       // q_dd = 0 only the parent's thermal and deployment shapes accelerate (its modal zetaAcc0 are 0).
