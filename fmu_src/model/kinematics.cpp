@@ -144,8 +144,12 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
             sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx,     //
             -sy, cy * sx, cy * cx;
         const Vector3 omegaF = G * thd;
+        // Its rate with q_dd = 0: G's rate times th', gz th_z' x gy th_y' + (gz th_z' + gy th_y') x gx th_x'
+        // (a term of an axis the shapes cannot turn about, th' = +0, left out), and G th''.
         const Vector3 wz = G.col(2) * thd(2), wzy = wz + G.col(1) * thd(1);
-        Vector3 omegaFBias = wz.cross(G.col(1) * thd(1)) + wzy.cross(G.col(0) * thd(0));
+        Vector3 omegaFBias = Vector3::Zero();
+        if (j.turnsAbout[2]) omegaFBias = wz.cross(G.col(1) * thd(1));
+        if (j.turnsAbout[0]) omegaFBias += wzy.cross(G.col(0) * thd(0));
         if (nkp < np) omegaFBias += G * thAcc;  // the parent's thermal and deployment shapes accelerate
         omega += omegaF;
         omegaAcc0 = p.alpha0 + p.W.cross(omegaF) + omegaFBias;
