@@ -172,8 +172,13 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
         b.alpha0 += b.W.cross(e);
         b.W += e;
       }
-      b.C.noalias() = p.C * R;
-      b.o = p.o + p.C * xLocal;
+      if (j.parent == 0) {  // B_c carries F_c (C = E, o = 0)
+        b.C = R;
+        b.o = xLocal;
+      } else {
+        b.C.noalias() = p.C * R;
+        b.o = p.o + p.C * xLocal;
+      }
       // Over the parent's general columns its modal rows of JL are zero (its thermal and deployment
       // rows are not); over its own modal columns its JL is the unit vector of the mode. The root
       // columns are left out when the equations take them from the moments (Model::rootFromMoments).
