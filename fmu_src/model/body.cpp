@@ -129,6 +129,8 @@ double couplingValue(const ShapeIntegrals& I, Coupling c, int nz, int r, int tar
 // of K sums Kxx, Kmix and Kyy times powers of l).
 void BodyModel::formCouplings(ShapeIntegrals& I) const {
   const int nz = shapeCount();
+  I.P0T.resize(nz);
+  for (int r = 0; r < nz; ++r) I.P0T[r] = I.P0[r].transpose();
   auto kept = [&](Coupling c, int r, int target, int s) {
     if (!deploying_) return couplingValue(I, c, nz, r, target, s) != 0.0;
     const Eigen::Matrix3d& moment = mPhiPhi_[r * nz + s];
@@ -156,6 +158,7 @@ void BodyModel::formCouplings(ShapeIntegrals& I) const {
 // The values of the same terms from I (a deploying body at another length).
 void BodyModel::updateCouplings(ShapeIntegrals& I) const {
   const int nz = shapeCount();
+  for (std::size_t r = 0; r < I.P0T.size(); ++r) I.P0T[r] = I.P0[r].transpose();  // sized by formCouplings
   for (Coupling c : kCouplings) {
     ModeCoupling& coupling = couplingOf(I, c);
     for (int r = 0; r + 1 < static_cast<int>(coupling.start.size()); ++r)

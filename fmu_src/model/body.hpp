@@ -44,6 +44,7 @@ struct ShapeIntegrals {
   Eigen::MatrixXd K;                             // Eq. (2.40) quadratic form
   Eigen::MatrixXd C;                             // modal damping, n x n, diagonal
   // The same integrals laid out for the equations of motion (BodyModel::formCouplings):
+  std::vector<Eigen::Matrix3d> P0T;  // P0_r^T, stored (N's update adds it entry by entry)
   ModeCoupling QTerms;     // P_r = P0_r + Σ_s zeta_s Q_rs: target the entry of P_r (column-major)
   ModeCoupling spinTerms;  // Σ_s zeta_d_s axial(Q_sr) = Σ_s zeta_d_s ∫ Phi_r x Phi_s dm: target the component
   ModeCoupling KTerms;     // row r of K (target 0)

@@ -222,7 +222,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       S* entry = P.data();
       for (const ModeCoupling::Term& t : I.QTerms.of(r)) entry[t.target] += b.zeta(t.source) * t.value;
       b.S += z * I.S1.col(r);
-      b.N += z * (I.P0[r].transpose() + P);
+      b.N += z * (I.P0T[r] + P);
       b.uCrossPhi[r] = axial(P);
     }
   }
