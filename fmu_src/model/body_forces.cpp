@@ -45,8 +45,9 @@ void rigidMass(double m, const Vec3<S>& s, const Mat3<S>& J, const Eigen::Matrix
 // modal ones, on which JL is the unit vector of the mode: there MJ is the
 // column of Mk and MJJ a row of MJ or the modal mass. Rows of JL: 6 rigid
 // (V, Omega), nk modal, nx thermal and deployment. The first `skipped` columns
-// (the root's, when their rows and columns come from the second moments and the
-// moments of momentum: Model::rootFromMoments) are left out of MJ and of MJJ's rows and columns.
+// (those the body inherits from its parent, when their rows and columns come from the
+// moments of the subtrees: Model::rootFromMoments, dynamics.cpp's subtreeCouplings and
+// rootBlock) are left out of MJ and of MJJ's rows and columns.
 
 template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b, int skipped) {
   const int nk = bm.modeCount(), rows = 6 + bm.shapeCount();

@@ -11,6 +11,13 @@
 
 namespace orbiflex {
 
+namespace {
+// The first columns of Model::activeColumns(k), its parent's (B_c: the root columns).
+int inheritedCount(const Model& model, int k) {
+  return k == 0 ? kRootColumns : static_cast<int>(model.activeColumns(model.joint(k).parent).size());
+}
+}  // namespace
+
 template <class S> DataT<S>::DataT(const Model& model)
     : solver(model), solverFlexible(model.coordinateCount() - 3, 4) {
   const int n = model.coordinateCount(), nc = n + model.prescribedCount();
@@ -43,6 +50,19 @@ template <class S> DataT<S>::DataT(const Model& model)
         b.massIndex.push_back(std::min(cols[r], cols[c]) + nc * std::max(cols[r], cols[c]));
     b.JF = VectorX<S>::Zero(na);
     b.force = VectorX<S>::Zero(6 + nz);
+    b.inheritedColumns = inheritedCount(model, k);
+    if (k != 0) {
+      const int p = model.joint(k).parent;
+      b.parentTwists = MatrixX<S>::Zero(6, model.activeColumns(p).size() - inheritedCount(model, p));
+    }
+  }
+  // Every body's own columns and mass go to it and to each of its ancestors.
+  for (int k = 0; k < model.bodyCount(); ++k) {
+    const std::vector<int>& cols = model.activeColumns(k);
+    for (int a = k; a >= 0; a = a == 0 ? -1 : model.joint(a).parent) {
+      body[a].subtreeMass += model.body(k).mass();
+      body[a].subtreeColumns.insert(body[a].subtreeColumns.end(), cols.begin() + body[k].inheritedColumns, cols.end());
+    }
   }
   massExt = MatrixX<S>::Zero(nc, nc);
   momentum = angularColumns = Eigen::Matrix<S, 3, Eigen::Dynamic>::Zero(3, nc);
@@ -88,12 +108,12 @@ double thesisAppendageRate(const Model& model, int k, const BodyStateT<S>& b) {
 // (Model::rootFromMoments), t_a the column's angular velocity in F_c (E's columns and X_s: the
 // root's partial velocities), instead of each body's share over its own columns:
 //   Σ ∫ (t_a x r).(t_b x r) dm = t_a^T I t_b,  I = tr(R) E - R,  Σ ∫ t_a x r dm = t_a x (M cm),
-// R = Σ ∫ r r^T dm about O_c (kinematics.hpp); with any other column c of partial velocities v_c,
+// R = Σ ∫ r r^T dm about O_c (DataT::secondMoments); with any other column c of partial velocities v_c,
 //   Σ ∫ (t_a x r).v_c dm = t_a . Σ ∫ r x v_c dm  (DataT::angularColumns),
-// and the generalized force Σ ∫ (t_a x r).f dm = t_a . (the forces' torque about O_c, DataT::rootTorque).
+// and the generalized force Σ ∫ (t_a x r).f dm = t_a . (the forces' torque about O_c: B_c's subtree
+// torque, subtreeCouplings).
 template <class S> void rootBlock(const Model& model, DataT<S>& d) {
   using Turns = Eigen::Matrix<S, 3, kRootColumns>;
-  d.secondMoments = secondMoments(model, d);
   const Turns t = d.body[0].JL.template block<3, kRootColumns>(3, 0);
   const Turns inertiaT = inertiaOf(d.secondMoments) * t;
   const Vec3<S> first = model.totalMass() * d.cm;
@@ -101,7 +121,7 @@ template <class S> void rootBlock(const Model& model, DataT<S>& d) {
   for (int b = 0; b < kRootColumns; ++b) {
     for (int a = 0; a <= b; ++a) d.massExt(column[a], column[b]) += t.col(a).dot(inertiaT.col(b));
     d.momentum.col(column[b]) += t.col(b).cross(first);
-    d.forceExt(column[b]) += t.col(b).dot(d.rootTorque);
+    d.forceExt(column[b]) += t.col(b).dot(d.body[0].torque);
   }
   for (int c = 3; c < nc; ++c) {  // the other columns, each with the four root columns
     if (c == n) continue;
@@ -109,6 +129,75 @@ template <class S> void rootBlock(const Model& model, DataT<S>& d) {
     for (int b = 0; b < kRootColumns; ++b)
       d.massExt(std::min(c, column[b]), std::max(c, column[b])) += t.col(b).dot(moment);
   }
+}
+
+// A body's own share of its subtree's sums (BodyStateT::first is set with the centre of mass):
+// ∫ (o + C u)(o + C u)^T dm = o h^T + h o^T + C N C^T with h = m o / 2 + C S, symmetric, so its upper
+// triangle, then mirrored; the resultant C f and the torque o x (C f) + C tau of its generalized
+// forces. B_c carries F_c (C = E, o = 0): its N, f and tau.
+template <class S> void ownSums(const Model& model, int k, BodyStateT<S>& b) {
+  if (k == 0) {
+    b.moments = b.N;
+    b.resultant = b.force.template head<3>();
+    b.torque = b.force.template segment<3>(3);
+    return;
+  }
+  const Vec3<S> h = (0.5 * model.body(k).mass()) * b.o + b.C * b.S;
+  const Mat3<S> CNC = (b.C * b.N) * b.C.transpose();
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r <= c; ++r) b.moments(r, c) = b.o(r) * h(c) + h(r) * b.o(c) + CNC(r, c);
+  b.moments(1, 0) = b.moments(0, 1);
+  b.moments(2, 0) = b.moments(0, 2);
+  b.moments(2, 1) = b.moments(1, 2);
+  b.resultant = b.C * b.force.template head<3>();
+  b.torque = b.o.cross(b.resultant) + b.C * b.force.template segment<3>(3);
+}
+
+// Children before parents, each body's subtree sums go to its parent's; B_c's are the whole tree's
+// (DataT::secondMoments). With Model::rootFromMoments, on a column a its parent owns, body k and its
+// descendants move as one rigid body: at r (F_c, about O_c) v_a + omega_a x r, omega_a = C Omega_a and
+// v_a = C V_a + o x omega_a from k's partial velocities (V_a, Omega_a). So, with the subtree's mass m,
+// first moment h = Σ ∫ r dm and inertia I = tr(R) E - R about O_c (Eq. 2.36), its share of column a's
+//   momentum  Σ ∫ (v_a + omega_a x r) dm = m v_a + omega_a x h,
+//   moment    Σ ∫ r x (v_a + omega_a x r) dm = h x v_a + I omega_a,
+// its couplings with the parent's own columns b, Σ ∫ (v_b + omega_b x r).(v_a + omega_a x r) dm =
+// v_b . momentum + omega_b . moment, with the columns c its bodies own, v_a . U_c + omega_a . H_c
+// (DataT::momentum and angularColumns, complete: their bodies come first), and its generalized force
+// v_a . resultant + omega_a . torque. Their own partial velocities on the columns they inherit are
+// never formed.
+template <class S> void subtreeCouplings(const Model& model, DataT<S>& d) {
+  using Vector3 = Vec3<S>;
+  for (auto k = model.treeOrder().rbegin(); k != model.treeOrder().rend(); ++k) {
+    if (*k == 0) continue;
+    BodyStateT<S>& b = d.body[*k];
+    const int p = model.joint(*k).parent;
+    BodyStateT<S>& parent = d.body[p];
+    parent.first += b.first;
+    parent.moments += b.moments;
+    parent.resultant += b.resultant;
+    parent.torque += b.torque;
+    if (!model.rootFromMoments()) continue;
+    const std::vector<int>& cols = model.activeColumns(p);
+    const int own = parent.inheritedColumns, na = static_cast<int>(cols.size());
+    const Mat3<S> inertia = inertiaOf(b.moments);
+    for (int a = own; a < na; ++a) {
+      const Vector3 w = b.C * b.JL.col(a).template segment<3>(3);
+      const Vector3 v = b.C * b.JL.col(a).template head<3>() + b.o.cross(w);
+      b.parentTwists.col(a - own) << v, w;
+      const Vector3 linear = b.subtreeMass * v + w.cross(b.first), angular = b.first.cross(v) + inertia * w;
+      d.momentum.col(cols[a]) += linear;
+      d.angularColumns.col(cols[a]) += angular;
+      for (int c = own; c <= a; ++c) {
+        const auto twist = b.parentTwists.col(c - own);
+        d.massExt(std::min(cols[c], cols[a]), std::max(cols[c], cols[a])) +=
+            twist.template head<3>().dot(linear) + twist.template tail<3>().dot(angular);
+      }
+      for (int c : b.subtreeColumns)
+        d.massExt(std::min(c, cols[a]), std::max(c, cols[a])) += v.dot(d.momentum.col(c)) + w.dot(d.angularColumns.col(c));
+      d.forceExt(cols[a]) += v.dot(b.resultant) + w.dot(b.torque);
+    }
+  }
+  d.secondMoments = d.body[0].moments;
 }
 
 }  // namespace
@@ -166,18 +255,16 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   const double M = model.totalMass();
   d.cm.setZero();
   for (int k = 0; k < model.bodyCount(); ++k) {
-    const BodyStateT<S>& b = d.body[k];
-    d.cm += model.body(k).mass() * b.o + b.C * b.S;
+    BodyStateT<S>& b = d.body[k];
+    b.first = model.body(k).mass() * b.o + b.C * b.S;
+    d.cm += b.first;
   }
   d.cm /= M;
   d.l = d.attitudeMatrix.row(1).transpose();  // Eq. (2.39): the local vertical Y_s in F_c
 
   d.massExt.setZero();
   d.momentum.setZero();
-  if (model.rootFromMoments()) {
-    d.angularColumns.setZero();
-    d.rootTorque.setZero();
-  }
+  d.angularColumns.setZero();
   d.forceExt.setZero();
   d.cmAccel0.setZero();
   d.solarForce.setZero();
@@ -192,7 +279,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     // Kane projection on the columns the body's motion depends on.
     const std::vector<int>& cols = model.activeColumns(k);
     const int na = static_cast<int>(cols.size());
-    const int skipped = model.rootFromMoments() ? kRootColumns : 0;  // the root columns (rootBlock below)
+    const int skipped = model.rootFromMoments() ? b.inheritedColumns : 0;  // (subtreeCouplings, rootBlock below)
     projectMassMatrix(bm, b, skipped);
     d.cmAccel0 += bodyForce(bm, b, d.l, d.cm, d.orbit.muOverR3);
     const BodySpec& spec = model.spacecraft().bodies[k];
@@ -208,11 +295,9 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
       d.dragForce += Fd;
       d.dragTorque += b.o.cross(Fd) + b.C * drag.torque;
     }
-    // JL^T force: on the modal columns the force's modal rows; on the root columns (skipped) the
-    // force's torque about O_c.
+    ownSums(model, k, b);
+    // JL^T force: on the modal columns the force's modal rows (on the skipped columns: subtreeCouplings).
     const int nk = bm.modeCount(), rows = 6 + bm.shapeCount(), ng = na - nk;
-    if (skipped && k == 0) d.rootTorque += b.force.template segment<3>(3);  // B_c carries F_c: C = E, o = 0
-    else if (skipped) d.rootTorque += b.o.cross(b.C * b.force.template head<3>()) + b.C * b.force.template segment<3>(3);
     for (int c = skipped; c < ng; ++c) b.JF(c) = b.JL.col(c).template head<6>().dot(b.force.template head<6>());
     if (rows > 6 + nk)  // thermal and deployment rows
       for (int c = skipped; c < ng; ++c)
@@ -226,8 +311,8 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
         if (cols[c] < n)
           for (int r = 0; r < na; ++r)
             b.JF(c) -= ownMassRate * b.MJJ(std::min(r, c), std::max(r, c)) * d.qdExt(cols[r]);
-    // The other columns: MJJ's entries off the root rows, the momentum and (with skipped root
-    // columns) the moment of momentum about O_c, o x (C MJ_V) + C MJ_Omega.
+    // The other columns: MJJ's entries off the skipped rows, the momentum and the moment of
+    // momentum about O_c, o x (C MJ_V) + C MJ_Omega.
     S* mass = d.massExt.data();
     const int* index = b.massIndex.data();
     index += skipped * (skipped + 1) / 2;
@@ -237,10 +322,10 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
       for (int r = skipped; r <= c; ++r) mass[*index++] += b.MJJ(r, c);
       const Vector3 linear = b.C * b.MJ.col(c).template head<3>();
       d.momentum.col(cols[c]) += linear;
-      if (skipped)
-        d.angularColumns.col(cols[c]) += b.o.cross(linear) + b.C * b.MJ.col(c).template segment<3>(3);
+      d.angularColumns.col(cols[c]) += b.o.cross(linear) + b.C * b.MJ.col(c).template segment<3>(3);
     }
   }
+  subtreeCouplings(model, d);
   if (model.rootFromMoments()) rootBlock(model, d);
   // Kinetic energy relative to the moving centre of mass: subtract the motion
   // of C^f (DESIGN §4.2), i.e. a point mass -M at the centre of mass.

@@ -52,9 +52,12 @@ template <class T> struct BodyStateT {
   double length = 0, lengthRate = 0;  // current length of a deploying body and its rate
   Vector3 sun;              // local direction cosines of the sun (Eq. 2.8)
   // Partial velocities are stored on the na columns of Model::activeColumns
-  // of the body (the others are zero); with Model::rootFromMoments, on the
-  // root columns only B_c's (the others' are rigid turns, never formed).
+  // of the body (the others are zero); with Model::rootFromMoments, only on the
+  // body's own columns and its parent's (on the columns it inherits the body and its
+  // descendants move as one rigid body: subtreeCouplings in dynamics.cpp), and on the
+  // root columns only B_c's.
   MatrixX<T> JL;            // (6+nz) x na: local partial velocities (V, Omega, zeta_dot)
+  int inheritedColumns = 0;  // the first of Model::activeColumns, its parent's (B_c: the root columns)
   Eigen::Matrix<T, 3, Eigen::Dynamic> jointRotation;  // G Theta_p(a) of the joint, parent frame: 3 x n_p
   MatrixX<T> Mk, MJ;        // body mass matrix (local), its columns over zeta alone (body_forces.cpp), and Mk * JL
   MatrixX<T> MJJ;           // JL^T Mk JL: its upper triangle
@@ -62,6 +65,13 @@ template <class T> struct BodyStateT {
   VectorX<T> JF;            // JL^T force
   VectorX<T> force;         // (6+n_k): gravity-gradient force minus velocity-dependent inertia force
   T elasticEnergy = 0;      // Eq. (2.40) of the body
+  // The body and its descendants (F_c, about O_c; the body's own until subtreeCouplings adds theirs):
+  double subtreeMass = 0;
+  Vector3 first;            // Σ ∫ r dm
+  Matrix3 moments;          // Σ ∫ r r^T dm
+  Vector3 resultant, torque;  // of their generalized forces (the rows V, Omega of force), the torque about O_c
+  std::vector<int> subtreeColumns;  // the columns they own (the bodies' own columns of Model::activeColumns)
+  MatrixX<T> parentTwists;  // 6 x (the parent's own columns): the rigid motion (v at O_c, omega; F_c) on each
 };
 using BodyState = BodyStateT<double>;
 
@@ -77,11 +87,10 @@ template <class S> struct DataT {
   // Over the extended coordinates (q, theta, slew angles), P = prescribedCount():
   MatrixX<S> massExt;         // (n+P)^2 mass matrix, centre-of-mass corrected
   Eigen::Matrix<S, 3, Eigen::Dynamic> momentum;  // 3 x (n+P): Σ ∫ partial velocities dm = M ∂v_cm/∂q_d
-  // If Model::rootFromMoments: the couplings of the root columns, from every body's other columns
-  // (3 x (n+P): Σ ∫ r x partial velocities dm about O_c, F_c) and from its generalized forces
-  // (Σ o x (C f) + C tau, the forces' torque about O_c, F_c): rootBlock in dynamics.cpp.
+  // 3 x (n+P): Σ ∫ r x partial velocities dm about O_c, F_c: the moments of momentum. If
+  // Model::rootFromMoments, on all but the root columns, whose couplings they give (rootBlock in
+  // dynamics.cpp), as they give those of a body's columns with its ancestors' (subtreeCouplings).
   Eigen::Matrix<S, 3, Eigen::Dynamic> angularColumns;
-  Vector3 rootTorque;
   Vector3 cmAccel0;           // Σ ∫ a0 dm
   Vector forceExt;            // (n+P) generalized forces, all but the acceleration terms
   Vector qdExt, qddExt;       // (q_d, theta_d, slew rates) and accelerations
@@ -109,7 +118,7 @@ template <class S> struct DataT {
   // with a quaternion) and its rate
   Matrix3 attitudeMatrix, E, Edot;
   Vector3 l, sun, cm;                         // sun: F_c components
-  Matrix3 secondMoments;                      // Σ ∫ r r^T dm about O_c, F_c (if Model::rootFromMoments)
+  Matrix3 secondMoments;                      // Σ ∫ r r^T dm about O_c, F_c
   Eigen::VectorXd slewAngle;                  // per slewing body
   // Environment (issue 12): the instant's state, and the loads' resultants in F_c
   // (forces; torques about O_c, then about C^f after the evaluation).

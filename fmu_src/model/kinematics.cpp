@@ -161,10 +161,11 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       // The parent's deformation rates turn the joint at G Theta_p(a) (parent frame).
       if (j.rotates) b.jointRotation.noalias() = G.lazyProduct(j.attachRotation);
       // Over the parent's general columns its modal rows of JL are zero (its thermal and deployment
-      // rows are not); over its own modal columns its JL is the unit vector of the mode. The root
-      // columns are left out when the equations take them from the moments (Model::rootFromMoments).
+      // rows are not); over its own modal columns its JL is the unit vector of the mode. The columns
+      // the parent inherits are left out when the equations take them from the moments of the
+      // subtrees (Model::rootFromMoments: dynamics.cpp's subtreeCouplings and rootBlock).
       const int nkp = model.body(j.parent).modeCount(), ngp = na - nkp;
-      for (int c = model.rootFromMoments() ? kRootColumns : 0; c < ngp; ++c) {
+      for (int c = model.rootFromMoments() ? p.inheritedColumns : 0; c < ngp; ++c) {
         const S* parent = &p.JL(0, c);  // a column: V, Omega, zeta_dot rows
         Vector3 v(parent[0], parent[1], parent[2]), w(parent[3], parent[4], parent[5]);
         v += w.cross(xLocal);
@@ -209,30 +210,9 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
   }
 }
 
-// Body k adds ∫ (o + C u)(o + C u)^T dm = m o o^T + o (C S)^T + (C S) o^T + C N C^T = o h^T + h o^T + C N C^T
-// with h = m o / 2 + C S: symmetric, so its upper triangle, mirrored after the sum. B_c carries F_c
-// (C = E, o = 0): it adds its N.
-template <class S> Mat3<S> secondMoments(const Model& model, const DataT<S>& d) {
-  Mat3<S> moments = d.body[0].N;
-  for (int k = 1; k < model.bodyCount(); ++k) {
-    const BodyStateT<S>& b = d.body[k];
-    const double m = model.body(k).mass();
-    const Vec3<S> h = (0.5 * m) * b.o + b.C * b.S;
-    const Mat3<S> CNC = (b.C * b.N) * b.C.transpose();
-    for (int c = 0; c < 3; ++c)
-      for (int r = 0; r <= c; ++r) moments(r, c) += b.o(r) * h(c) + h(r) * b.o(c) + CNC(r, c);
-  }
-  moments(1, 0) = moments(0, 1);
-  moments(2, 0) = moments(0, 2);
-  moments(2, 1) = moments(1, 2);
-  return moments;
-}
-
 template void frameKinematics(const Model&, Data&, const Eigen::Ref<const Eigen::VectorXd>&,
                               const Eigen::Ref<const Eigen::VectorXd>&);
 template void frameKinematics(const Model&, DataT<DualNumber>&, const Eigen::Ref<const VectorX<DualNumber>>&,
                               const Eigen::Ref<const VectorX<DualNumber>>&);
-template Mat3<double> secondMoments(const Model&, const Data&);
-template Mat3<DualNumber> secondMoments(const Model&, const DataT<DualNumber>&);
 
 }  // namespace orbiflex

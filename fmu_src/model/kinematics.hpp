@@ -21,10 +21,6 @@ template <class S>
 void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const VectorX<S>>& q,
                      const Eigen::Ref<const VectorX<S>>& qd);
 
-// Second moments of the whole tree about O_c, Σ_k ∫ r r^T dm with r = o + C u (F_c), from the
-// bodies' frames and shape integrals S, N of the last frameKinematics.
-template <class S> Mat3<S> secondMoments(const Model& model, const DataT<S>& d);
-
 // The inertia ∫ (r.r E - r r^T) dm of second moments R = ∫ r r^T dm (Eq. 2.36), its diagonal summed
 // as R_bb + R_cc: tr(R) - R_aa would cancel the large R_aa of a long, slender tree.
 template <class S> Mat3<S> inertiaOf(const Mat3<S>& R) {

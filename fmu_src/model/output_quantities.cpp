@@ -10,33 +10,20 @@ template <class S> void outputQuantities(const Model& model, DataT<S>& d) {
   d.outputsValid = true;
   const int n = model.coordinateCount();
   const double M = model.totalMass();
-  // Second moments about the centre of mass (those about O_c kept by the evaluation when it used them).
-  d.Nsys = model.rootFromMoments() ? d.secondMoments : secondMoments(model, d);
-  d.Nsys -= M * d.cm * d.cm.transpose();
+  // Second moments about the centre of mass (those about O_c from the evaluation).
+  d.Nsys = d.secondMoments - M * d.cm * d.cm.transpose();
   d.inertiaSys = inertiaOf(d.Nsys);
 
-  // Momenta of every body (local: linear, and angular about its origin, MJ's rows (V, Omega)
-  // times the speeds), summed in F_c about O_c; the angular momentum then about the centre of
-  // mass, in F_s components.
-  d.linearMomentum.setZero();
-  d.angularMomentum.setZero();
+  // Momenta: every column's (DataT::momentum, and angularColumns about O_c) times its speed, in F_c;
+  // the angular momentum then about the centre of mass, in F_s components.
+  d.linearMomentum.noalias() = d.momentum * d.qdExt;
+  d.angularMomentum.noalias() = d.angularColumns * d.qdExt;
   d.potentialElastic = 0;
-  const int skipped = model.rootFromMoments() ? kRootColumns : 0;  // MJ is not formed on these (projectMassMatrix)
-  for (int k = 0; k < model.bodyCount(); ++k) {
-    const BodyStateT<S>& b = d.body[k];
-    const std::vector<int>& cols = model.activeColumns(k);
-    Eigen::Matrix<S, 6, 1> p = Eigen::Matrix<S, 6, 1>::Zero();
-    for (int c = skipped; c < static_cast<int>(cols.size()); ++c) p += b.MJ.col(c).template head<6>() * d.qdExt(cols[c]);
-    const Vector3 linear = b.C * p.template head<3>();
-    d.linearMomentum += linear;
-    d.angularMomentum += b.o.cross(linear) + b.C * p.template tail<3>();
-    d.potentialElastic += b.elasticEnergy;
-  }
-  if (model.rootFromMoments()) {  // the root columns' share: at the angular velocity w they give, Σ ∫ w x r dm
-    // = w x (M cm) and Σ ∫ r x (w x r) dm = (tr(R) E - R) w with R = Σ ∫ r r^T dm about O_c
+  for (int k = 0; k < model.bodyCount(); ++k) d.potentialElastic += d.body[k].elasticEnergy;
+  if (model.rootFromMoments()) {  // the root columns' moments: at the angular velocity w they give,
+    // Σ ∫ r x (w x r) dm = (tr(R) E - R) w with R = Σ ∫ r r^T dm about O_c
     const Vector3 w = d.body[0].JL.template block<3, kRootColumns>(3, 0) *
                       Eigen::Matrix<S, kRootColumns, 1>(d.qdExt(0), d.qdExt(1), d.qdExt(2), d.qdExt(n));
-    d.linearMomentum += w.cross(M * d.cm);
     d.angularMomentum += inertiaOf(d.secondMoments) * w;
   }
   d.angularMomentum = d.attitudeMatrix * (d.angularMomentum - d.cm.cross(d.linearMomentum));
