@@ -43,7 +43,8 @@ void rigidMass(double m, const Vec3<S>& s, const Mat3<S>& J, const Eigen::Matrix
 // (Model::activeColumns) the ng general ones (the parent's, the body's slew
 // and deployment), on which the body's modal rows of JL are zero, then its nk
 // modal ones, on which JL is the unit vector of the mode: there MJ is the
-// column of Mk and MJJ a row of MJ or the modal mass. Rows of JL: 6 rigid
+// column of Mk and MJJ a row of MJ or the modal mass, and what Mk holds is not
+// copied (projectedColumn and projectedMass read it there). Rows of JL: 6 rigid
 // (V, Omega), nk modal, nx thermal and deployment. The first `skipped` columns
 // (those the body inherits from its parent, when their rows and columns come from the
 // moments of the subtrees: Model::rootFromMoments, dynamics.cpp's subtreeCouplings and
@@ -52,6 +53,7 @@ void rigidMass(double m, const Vec3<S>& s, const Mat3<S>& J, const Eigen::Matrix
 template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b, int skipped) {
   const int nk = bm.modeCount(), rows = 6 + bm.shapeCount();
   const int na = static_cast<int>(b.JL.cols()), ng = na - nk;
+  if (skipped >= ng) return;
   const bool extra = rows > 6 + nk;  // thermal or deployment rows
   const double m = bm.mass();
   const Mat3<S> J = b.N.trace() * Mat3<S>::Identity() - b.N;  // Eq. (2.36)
@@ -73,10 +75,6 @@ template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b,
     if (extra)
       for (int r = skipped; r <= c; ++r)
         for (int x = 6 + nk; x < rows; ++x) b.MJJ(r, c) += b.JL(x, r) * mj(x);
-  }
-  for (int s = 0; s < nk; ++s) {
-    b.MJ.col(ng + s) = b.Mk.col(s);
-    for (int r = 0; r <= s; ++r) b.MJJ(ng + r, ng + s) = b.Mk(6 + r, s);
   }
 }
 

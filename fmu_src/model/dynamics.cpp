@@ -176,9 +176,9 @@ template <class S> void subtreeCouplings(const Model& model, DataT<S>& d) {
     parent.moments += b.moments;
     parent.resultant += b.resultant;
     parent.torque += b.torque;
-    if (!model.rootFromMoments()) continue;
     const std::vector<int>& cols = model.activeColumns(p);
     const int own = parent.inheritedColumns, na = static_cast<int>(cols.size());
+    if (!model.rootFromMoments() || own == na) continue;
     const Mat3<S> inertia = inertiaOf(b.moments);
     for (int a = own; a < na; ++a) {
       const Vector3 w = b.C * b.JL.col(a).template segment<3>(3);
@@ -310,7 +310,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
       for (int c = 0; c < na; ++c)
         if (cols[c] < n)
           for (int r = 0; r < na; ++r)
-            b.JF(c) -= ownMassRate * b.MJJ(std::min(r, c), std::max(r, c)) * d.qdExt(cols[r]);
+            b.JF(c) -= ownMassRate * projectedMass(b, ng, std::min(r, c), std::max(r, c)) * d.qdExt(cols[r]);
     // The other columns: MJJ's entries off the skipped rows, the momentum and the moment of
     // momentum about O_c, o x (C MJ_V) + C MJ_Omega.
     S* mass = d.massExt.data();
@@ -319,10 +319,11 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     for (int c = skipped; c < na; ++c) {
       d.forceExt(cols[c]) += b.JF(c);
       index += skipped;
-      for (int r = skipped; r <= c; ++r) mass[*index++] += b.MJJ(r, c);
-      const Vector3 linear = b.C * b.MJ.col(c).template head<3>();
+      for (int r = skipped; r <= c; ++r) mass[*index++] += projectedMass(b, ng, r, c);
+      const S* mj = projectedColumn(b, ng, c);
+      const Vector3 linear = b.C * Eigen::Map<const Vector3>(mj);
       d.momentum.col(cols[c]) += linear;
-      d.angularColumns.col(cols[c]) += b.o.cross(linear) + b.C * b.MJ.col(c).template segment<3>(3);
+      d.angularColumns.col(cols[c]) += b.o.cross(linear) + b.C * Eigen::Map<const Vector3>(mj + 3);
     }
   }
   subtreeCouplings(model, d);

@@ -60,7 +60,7 @@ template <class T> struct BodyStateT {
   int inheritedColumns = 0;  // the first of Model::activeColumns, its parent's (B_c: the root columns)
   Eigen::Matrix<T, 3, Eigen::Dynamic> jointRotation;  // G Theta_p(a) of the joint, parent frame: 3 x n_p
   MatrixX<T> Mk, MJ;        // body mass matrix (local), its columns over zeta alone (body_forces.cpp), and Mk * JL
-  MatrixX<T> MJJ;           // JL^T Mk JL: its upper triangle
+  MatrixX<T> MJJ;           // JL^T Mk JL: its upper triangle (MJ, MJJ: but what Mk holds, projectedMass)
   std::vector<int> massIndex;  // where MJJ's upper triangle (column by column) adds in massExt's upper triangle
   VectorX<T> JF;            // JL^T force
   VectorX<T> force;         // (6+n_k): gravity-gradient force minus velocity-dependent inertia force
