@@ -90,6 +90,11 @@ template <class S> double thesisMassRate(const Model& model, const DataT<S>& d) 
   return mass > 0 ? rate / mass : 0.0;
 }
 
+// x := 0 by a fill of its storage (fewer instructions than setZero's assignment loop).
+template <class X> void clear(Eigen::PlainObjectBase<X>& x) {
+  std::fill_n(x.data(), x.size(), typename X::Scalar(0));
+}
+
 // Whether every value (the real parts of dual numbers) is finite.
 template <class X> bool finiteValues(const Eigen::DenseBase<X>& x) {
   return x.unaryExpr([](const typename X::Scalar& z) { return scalarValue(z); }).allFinite();
@@ -262,10 +267,11 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   d.cm /= M;
   d.l = d.attitudeMatrix.row(1).transpose();  // Eq. (2.39): the local vertical Y_s in F_c
 
-  d.massExt.setZero();
-  d.momentum.setZero();
-  d.angularColumns.setZero();
-  d.forceExt.setZero();
+  const int nc = static_cast<int>(d.massExt.cols());
+  for (int c = 0; c < nc; ++c) std::fill_n(&d.massExt(0, c), c + 1, S(0));  // the upper triangle, mirrored below
+  clear(d.momentum);
+  clear(d.angularColumns);
+  clear(d.forceExt);
   d.cmAccel0.setZero();
   d.solarForce.setZero();
   d.solarTorque.setZero();
@@ -330,7 +336,6 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   if (model.rootFromMoments()) rootBlock(model, d);
   // Kinetic energy relative to the moving centre of mass: subtract the motion
   // of C^f (DESIGN §4.2), i.e. a point mass -M at the centre of mass.
-  const int nc = static_cast<int>(d.massExt.cols());
   for (int c = 0; c < nc; ++c) {  // symmetric: the upper triangle, and its mirror
     const Vector3 mc = d.momentum.col(c) / M;
     for (int r = 0; r <= c; ++r) d.massExt(c, r) = d.massExt(r, c) -= d.momentum.col(r).dot(mc);
