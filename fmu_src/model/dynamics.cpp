@@ -136,10 +136,10 @@ template <class S> void rootBlock(const Model& model, DataT<S>& d) {
   }
 }
 
-// A body's own share of its subtree's sums (BodyStateT::first is set with the centre of mass):
-// ∫ (o + C u)(o + C u)^T dm = o h^T + h o^T + C N C^T with h = m o / 2 + C S, symmetric, so its upper
-// triangle, then mirrored; the resultant C f and the torque o x (C f) + C tau of its generalized
-// forces. B_c carries F_c (C = E, o = 0): its N, f and tau.
+// A body's own share of its subtree's sums (BodyStateT::first, m o + C S, is set with the centre of
+// mass): ∫ (o + C u)(o + C u)^T dm = o h^T + h o^T + C N C^T with h = m o / 2 + C S, symmetric, so its
+// upper triangle, then mirrored; the resultant C f and
+// the torque o x (C f) + C tau of its generalized forces. B_c carries F_c (C = E, o = 0): its N, f, tau.
 template <class S> void ownSums(const Model& model, int k, BodyStateT<S>& b) {
   if (k == 0) {
     b.moments = b.N;
@@ -147,7 +147,7 @@ template <class S> void ownSums(const Model& model, int k, BodyStateT<S>& b) {
     b.torque = b.force.template segment<3>(3);
     return;
   }
-  const Vec3<S> h = (0.5 * model.body(k).mass()) * b.o + b.C * b.S;
+  const Vec3<S> h = b.first - (0.5 * model.body(k).mass()) * b.o;
   const Mat3<S> CNC = (b.C * b.N) * b.C.transpose();
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r <= c; ++r) b.moments(r, c) = b.o(r) * h(c) + h(r) * b.o(c) + CNC(r, c);
