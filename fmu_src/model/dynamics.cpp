@@ -64,7 +64,15 @@ template <class S> DataT<S>::DataT(const Model& model)
       body[a].subtreeColumns.insert(body[a].subtreeColumns.end(), cols.begin() + body[k].inheritedColumns, cols.end());
     }
   }
-  massExt = MatrixX<S>::Zero(nc, nc);
+  massExt = modalMass = MatrixX<S>::Zero(nc, nc);
+  for (int k = 0; k < model.bodyCount(); ++k) {
+    const BodyModel& bm = model.body(k);
+    const std::vector<int>& cols = model.activeColumns(k);
+    const int nk = bm.modeCount(), ng = static_cast<int>(cols.size()) - nk;
+    if (bm.deploying()) continue;
+    for (int s = 0; s < nk; ++s)
+      for (int r = 0; r <= s; ++r) modalMass(cols[ng + r], cols[ng + s]) = bm.integrals().modalMass(r, s);
+  }
   momentum = angularColumns = Eigen::Matrix<S, 3, Eigen::Dynamic>::Zero(3, nc);
   forceExt = qdExt = qddExt = scratchExt = VectorX<S>::Zero(nc);
   prescribedAcc = VectorX<S>::Zero(model.prescribedCount());
@@ -268,7 +276,8 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   d.l = d.attitudeMatrix.row(1).transpose();  // Eq. (2.39): the local vertical Y_s in F_c
 
   const int nc = static_cast<int>(d.massExt.cols());
-  for (int c = 0; c < nc; ++c) std::fill_n(&d.massExt(0, c), c + 1, S(0));  // the upper triangle, mirrored below
+  for (int c = 0; c < nc; ++c)  // the upper triangle, mirrored below
+    std::copy_n(&d.modalMass(0, c), c + 1, &d.massExt(0, c));
   clear(d.momentum);
   clear(d.angularColumns);
   clear(d.forceExt);
@@ -317,15 +326,15 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
         if (cols[c] < n)
           for (int r = 0; r < na; ++r)
             b.JF(c) -= ownMassRate * projectedMass(b, ng, std::min(r, c), std::max(r, c)) * d.qdExt(cols[r]);
-    // The other columns: MJJ's entries off the skipped rows, the momentum and the moment of
-    // momentum about O_c, o x (C MJ_V) + C MJ_Omega.
+    // The other columns: MJJ's entries off the skipped rows (between two modal columns, unless the
+    // body deploys, DataT::modalMass holds them), the momentum and the moment of momentum about
+    // O_c, o x (C MJ_V) + C MJ_Omega.
     S* mass = d.massExt.data();
-    const int* index = b.massIndex.data();
-    index += skipped * (skipped + 1) / 2;
     for (int c = skipped; c < na; ++c) {
       d.forceExt(cols[c]) += b.JF(c);
-      index += skipped;
-      for (int r = skipped; r <= c; ++r) mass[*index++] += projectedMass(b, ng, r, c);
+      const int* index = b.massIndex.data() + c * (c + 1) / 2;  // column c's rows 0..c
+      const int last = c < ng || bm.deploying() ? c : ng - 1;
+      for (int r = skipped; r <= last; ++r) mass[index[r]] += projectedMass(b, ng, r, c);
       const S* mj = projectedColumn(b, ng, c);
       const Vector3 linear = b.C * Eigen::Map<const Vector3>(mj);
       d.momentum.col(cols[c]) += linear;

@@ -86,6 +86,8 @@ template <class S> struct DataT {
   std::vector<BodyStateT<S>> body;
   // Over the extended coordinates (q, theta, slew angles), P = prescribedCount():
   MatrixX<S> massExt;         // (n+P)^2 mass matrix, centre-of-mass corrected
+  MatrixX<S> modalMass;       // what massExt starts from: ∫ Phi^T Phi dm on every body's modal columns
+                              // (upper triangle; constant: none of a deploying body's)
   Eigen::Matrix<S, 3, Eigen::Dynamic> momentum;  // 3 x (n+P): Σ ∫ partial velocities dm = M ∂v_cm/∂q_d
   // 3 x (n+P): Σ ∫ r x partial velocities dm about O_c, F_c: the moments of momentum. If
   // Model::rootFromMoments, on all but the root columns, whose couplings they give (rootBlock in
