@@ -83,6 +83,27 @@ template <class S> DataT<S>::DataT(const Model& model)
   slewTorque = VectorX<S>::Zero(model.slewBodies().size());
 }
 
+// ∫ (o + C u)(o + C u)^T dm = o h^T + h o^T + C N C^T with h = m o / 2 + C S (BodyStateT::first, m o + C S,
+// is set with the centre of mass), symmetric, so its upper triangle, then mirrored; the resultant C f
+// and the torque o x (C f) + C tau of the generalized forces. B_c carries F_c (C = E, o = 0): its N, f, tau.
+template <class S> void ownSums(const Model& model, int k, BodyStateT<S>& b) {
+  if (k == 0) {
+    b.moments = b.N;
+    b.resultant = b.force.template head<3>();
+    b.torque = b.force.template segment<3>(3);
+    return;
+  }
+  const Vec3<S> h = b.first - (0.5 * model.body(k).mass()) * b.o;
+  const Mat3<S> CNC = (b.C * b.N) * b.C.transpose();
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r <= c; ++r) b.moments(r, c) = b.o(r) * h(c) + h(r) * b.o(c) + CNC(r, c);
+  b.moments(1, 0) = b.moments(0, 1);
+  b.moments(2, 0) = b.moments(0, 2);
+  b.moments(2, 1) = b.moments(1, 2);
+  b.resultant = b.C * b.force.template head<3>();
+  b.torque = b.o.cross(b.resultant) + b.C * b.force.template segment<3>(3);
+}
+
 namespace {
 
 // Eq. (4.6)'s last term as the thesis adds it: (m'/m) dT/dq_dot, with m the
@@ -144,30 +165,8 @@ template <class S> void rootBlock(const Model& model, DataT<S>& d) {
   }
 }
 
-// A body's own share of its subtree's sums (BodyStateT::first, m o + C S, is set with the centre of
-// mass): ∫ (o + C u)(o + C u)^T dm = o h^T + h o^T + C N C^T with h = m o / 2 + C S, symmetric, so its
-// upper triangle, then mirrored; the resultant C f and
-// the torque o x (C f) + C tau of its generalized forces. B_c carries F_c (C = E, o = 0): its N, f, tau.
-template <class S> void ownSums(const Model& model, int k, BodyStateT<S>& b) {
-  if (k == 0) {
-    b.moments = b.N;
-    b.resultant = b.force.template head<3>();
-    b.torque = b.force.template segment<3>(3);
-    return;
-  }
-  const Vec3<S> h = b.first - (0.5 * model.body(k).mass()) * b.o;
-  const Mat3<S> CNC = (b.C * b.N) * b.C.transpose();
-  for (int c = 0; c < 3; ++c)
-    for (int r = 0; r <= c; ++r) b.moments(r, c) = b.o(r) * h(c) + h(r) * b.o(c) + CNC(r, c);
-  b.moments(1, 0) = b.moments(0, 1);
-  b.moments(2, 0) = b.moments(0, 2);
-  b.moments(2, 1) = b.moments(1, 2);
-  b.resultant = b.C * b.force.template head<3>();
-  b.torque = b.o.cross(b.resultant) + b.C * b.force.template segment<3>(3);
-}
-
-// Children before parents, each body's subtree sums go to its parent's; B_c's are the whole tree's
-// (DataT::secondMoments). With Model::rootFromMoments, on a column a its parent owns, body k and its
+// With Model::rootFromMoments: children before parents, each body's subtree sums go to its parent's;
+// B_c's are the whole tree's (DataT::secondMoments). On a column a its parent owns, body k and its
 // descendants move as one rigid body: at r (F_c, about O_c) v_a + omega_a x r, omega_a = C Omega_a and
 // v_a = C V_a + o x omega_a from k's partial velocities (V_a, Omega_a). So, with the subtree's mass m,
 // first moment h = Σ ∫ r dm and inertia I = tr(R) E - R about O_c (Eq. 2.36), its share of column a's
@@ -191,7 +190,7 @@ template <class S> void subtreeCouplings(const Model& model, DataT<S>& d) {
     parent.torque += b.torque;
     const std::vector<int>& cols = model.activeColumns(p);
     const int own = parent.inheritedColumns, na = static_cast<int>(cols.size());
-    if (!model.rootFromMoments() || own == na) continue;
+    if (own == na) continue;
     const Mat3<S> inertia = inertiaOf(b.moments);
     for (int a = own; a < na; ++a) {
       const Vector3 w = b.C * b.JL.col(a).template segment<3>(3);
@@ -279,7 +278,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   for (int c = 0; c < nc; ++c)  // the upper triangle, mirrored below
     std::copy_n(&d.modalMass(0, c), c + 1, &d.massExt(0, c));
   clear(d.momentum);
-  clear(d.angularColumns);
+  if (model.rootFromMoments()) clear(d.angularColumns);
   clear(d.forceExt);
   d.cmAccel0.setZero();
   d.solarForce.setZero();
@@ -310,7 +309,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
       d.dragForce += Fd;
       d.dragTorque += b.o.cross(Fd) + b.C * drag.torque;
     }
-    ownSums(model, k, b);
+    if (skipped) ownSums(model, k, b);
     // JL^T force: on the modal columns the force's modal rows (on the skipped columns: subtreeCouplings).
     const int nk = bm.modeCount(), rows = 6 + bm.shapeCount(), ng = na - nk;
     for (int c = skipped; c < ng; ++c) b.JF(c) = b.JL.col(c).template head<6>().dot(b.force.template head<6>());
@@ -327,22 +326,26 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
           for (int r = 0; r < na; ++r)
             b.JF(c) -= ownMassRate * projectedMass(b, ng, std::min(r, c), std::max(r, c)) * d.qdExt(cols[r]);
     // The other columns: MJJ's entries off the skipped rows (between two modal columns, unless the
-    // body deploys, DataT::modalMass holds them), the momentum and the moment of momentum about
-    // O_c, o x (C MJ_V) + C MJ_Omega.
+    // body deploys, DataT::modalMass holds them), the momentum and (with skipped columns) the moment
+    // of momentum about O_c, o x (C MJ_V) + C MJ_Omega.
     S* mass = d.massExt.data();
     for (int c = skipped; c < na; ++c) {
       d.forceExt(cols[c]) += b.JF(c);
       const int* index = b.massIndex.data() + c * (c + 1) / 2;  // column c's rows 0..c
-      const int last = c < ng || bm.deploying() ? c : ng - 1;
-      for (int r = skipped; r <= last; ++r) mass[index[r]] += projectedMass(b, ng, r, c);
+      const S* mjj = &b.MJJ(0, c);
+      for (int r = skipped, last = std::min(c, ng - 1); r <= last; ++r) mass[index[r]] += mjj[r];
+      if (c >= ng && bm.deploying())
+        for (int r = ng; r <= c; ++r) mass[index[r]] += b.Mk(6 + r - ng, c - ng);
       const S* mj = projectedColumn(b, ng, c);
       const Vector3 linear = b.C * Eigen::Map<const Vector3>(mj);
       d.momentum.col(cols[c]) += linear;
-      d.angularColumns.col(cols[c]) += b.o.cross(linear) + b.C * Eigen::Map<const Vector3>(mj + 3);
+      if (skipped) d.angularColumns.col(cols[c]) += b.o.cross(linear) + b.C * Eigen::Map<const Vector3>(mj + 3);
     }
   }
-  subtreeCouplings(model, d);
-  if (model.rootFromMoments()) rootBlock(model, d);
+  if (model.rootFromMoments()) {
+    subtreeCouplings(model, d);
+    rootBlock(model, d);
+  }
   // Kinetic energy relative to the moving centre of mass: subtract the motion
   // of C^f (DESIGN §4.2), i.e. a point mass -M at the centre of mass.
   for (int c = 0; c < nc; ++c) {  // symmetric: the upper triangle, and its mirror
@@ -391,6 +394,8 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   return finiteValues(d.qdd);
 }
 
+template void ownSums(const Model&, int, BodyState&);
+template void ownSums(const Model&, int, BodyStateT<DualNumber>&);
 template struct DataT<double>;
 template struct DataT<DualNumber>;
 template bool evaluate(const Model&, Data&, double, const Eigen::Ref<const Eigen::VectorXd>&,

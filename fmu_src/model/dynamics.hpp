@@ -65,7 +65,8 @@ template <class T> struct BodyStateT {
   VectorX<T> JF;            // JL^T force
   VectorX<T> force;         // (6+n_k): gravity-gradient force minus velocity-dependent inertia force
   T elasticEnergy = 0;      // Eq. (2.40) of the body
-  // The body and its descendants (F_c, about O_c; the body's own until subtreeCouplings adds theirs):
+  // The body and its descendants (F_c, about O_c; the body's own, ownSums, until subtreeCouplings adds
+  // theirs; without Model::rootFromMoments only outputQuantities forms them, the body's own):
   double subtreeMass = 0;
   Vector3 first;            // Σ ∫ r dm
   Matrix3 moments;          // Σ ∫ r r^T dm
@@ -89,9 +90,9 @@ template <class S> struct DataT {
   MatrixX<S> modalMass;       // what massExt starts from: ∫ Phi^T Phi dm on every body's modal columns
                               // (upper triangle; constant: none of a deploying body's)
   Eigen::Matrix<S, 3, Eigen::Dynamic> momentum;  // 3 x (n+P): Σ ∫ partial velocities dm = M ∂v_cm/∂q_d
-  // 3 x (n+P): Σ ∫ r x partial velocities dm about O_c, F_c: the moments of momentum. If
-  // Model::rootFromMoments, on all but the root columns, whose couplings they give (rootBlock in
-  // dynamics.cpp), as they give those of a body's columns with its ancestors' (subtreeCouplings).
+  // If Model::rootFromMoments, 3 x (n+P): Σ ∫ r x partial velocities dm about O_c, F_c, the moments of
+  // momentum, on all but the root columns, whose couplings they give (rootBlock in dynamics.cpp), as
+  // they give those of a body's columns with its ancestors' (subtreeCouplings).
   Eigen::Matrix<S, 3, Eigen::Dynamic> angularColumns;
   Vector3 cmAccel0;           // Σ ∫ a0 dm
   Vector forceExt;            // (n+P) generalized forces, all but the acceleration terms
@@ -120,7 +121,8 @@ template <class S> struct DataT {
   // with a quaternion) and its rate
   Matrix3 attitudeMatrix, E, Edot;
   Vector3 l, sun, cm;                         // sun: F_c components
-  Matrix3 secondMoments;                      // Σ ∫ r r^T dm about O_c, F_c
+  Matrix3 secondMoments;                      // Σ ∫ r r^T dm about O_c, F_c (the evaluation's if
+                                              // Model::rootFromMoments, else outputQuantities')
   Eigen::VectorXd slewAngle;                  // per slewing body
   // Environment (issue 12): the instant's state, and the loads' resultants in F_c
   // (forces; torques about O_c, then about C^f after the evaluation).
@@ -145,6 +147,11 @@ using Data = DataT<double>;
 template <class S>
 bool evaluate(const Model& model, DataT<S>& data, double t, const Eigen::Ref<const typename DataT<S>::Vector>& q,
               const Eigen::Ref<const typename DataT<S>::Vector>& qd, const InputsT<S>& inputs);
+
+// Body k's own share of its subtree's sums (BodyStateT: moments, resultant, torque) at the last
+// evaluation: its second moments ∫ r r^T dm about O_c and its generalized forces' resultant and
+// torque about O_c (F_c).
+template <class S> void ownSums(const Model& model, int k, BodyStateT<S>& b);
 
 // Forms Data::fltMass and fltForce from the last evaluation (Eq. 5.8a).
 template <class S> void reducedDynamics(const Model& model, DataT<S>& data);

@@ -1,4 +1,5 @@
 #include "dynamics.hpp"
+#include "body_forces.hpp"
 #include "kinematics.hpp"
 
 namespace orbiflex {
@@ -10,21 +11,38 @@ template <class S> void outputQuantities(const Model& model, DataT<S>& d) {
   d.outputsValid = true;
   const int n = model.coordinateCount();
   const double M = model.totalMass();
-  // Second moments about the centre of mass (those about O_c from the evaluation).
+  // Second moments about the centre of mass (those about O_c from the evaluation when it used them).
+  if (!model.rootFromMoments()) {
+    d.secondMoments.setZero();
+    for (int k = 0; k < model.bodyCount(); ++k) {
+      ownSums(model, k, d.body[k]);
+      d.secondMoments += d.body[k].moments;
+    }
+  }
   d.Nsys = d.secondMoments - M * d.cm * d.cm.transpose();
   d.inertiaSys = inertiaOf(d.Nsys);
 
   // Momenta: every column's (DataT::momentum, and angularColumns about O_c) times its speed, in F_c;
   // the angular momentum then about the centre of mass, in F_s components.
   d.linearMomentum.noalias() = d.momentum * d.qdExt;
-  d.angularMomentum.noalias() = d.angularColumns * d.qdExt;
   d.potentialElastic = 0;
   for (int k = 0; k < model.bodyCount(); ++k) d.potentialElastic += d.body[k].elasticEnergy;
-  if (model.rootFromMoments()) {  // the root columns' moments: at the angular velocity w they give,
+  if (model.rootFromMoments()) {  // and the root columns' moments: at the angular velocity w they give,
     // Σ ∫ r x (w x r) dm = (tr(R) E - R) w with R = Σ ∫ r r^T dm about O_c
     const Vector3 w = d.body[0].JL.template block<3, kRootColumns>(3, 0) *
                       Eigen::Matrix<S, kRootColumns, 1>(d.qdExt(0), d.qdExt(1), d.qdExt(2), d.qdExt(n));
+    d.angularMomentum.noalias() = d.angularColumns * d.qdExt;
     d.angularMomentum += inertiaOf(d.secondMoments) * w;
+  } else {  // no moments of momentum formed: each body's, o x (C p_V) + C p_Omega with p = Σ MJ q_dot
+    d.angularMomentum.setZero();
+    for (int k = 0; k < model.bodyCount(); ++k) {
+      const BodyStateT<S>& b = d.body[k];
+      const std::vector<int>& cols = model.activeColumns(k);
+      const int na = static_cast<int>(cols.size()), ng = na - model.body(k).modeCount();
+      Eigen::Matrix<S, 6, 1> p = Eigen::Matrix<S, 6, 1>::Zero();
+      for (int c = 0; c < na; ++c) p += Eigen::Map<const Eigen::Matrix<S, 6, 1>>(projectedColumn(b, ng, c)) * d.qdExt(cols[c]);
+      d.angularMomentum += b.o.cross(b.C * p.template head<3>()) + b.C * p.template tail<3>();
+    }
   }
   d.angularMomentum = d.attitudeMatrix * (d.angularMomentum - d.cm.cross(d.linearMomentum));
 
