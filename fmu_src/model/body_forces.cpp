@@ -53,7 +53,6 @@ void rigidMass(double m, const Vec3<S>& s, const Mat3<S>& J, const Eigen::Matrix
 template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b, int skipped) {
   const int nk = bm.modeCount(), rows = 6 + bm.shapeCount();
   const int na = static_cast<int>(b.JL.cols()), ng = na - nk;
-  if (skipped >= ng) return;
   const bool extra = rows > 6 + nk;  // thermal or deployment rows
   const double m = bm.mass();
   const Mat3<S> J = b.N.trace() * Mat3<S>::Identity() - b.N;  // Eq. (2.36)

@@ -289,12 +289,12 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodyModel& bm = model.body(k);
     BodyStateT<S>& b = d.body[k];
-    bodyMassMatrix(bm, b);
+    if (bm.shapeCount() > 0) bodyMassMatrix(bm, b);  // (a rigid body's Mk is empty)
     // Kane projection on the columns the body's motion depends on.
     const std::vector<int>& cols = model.activeColumns(k);
-    const int na = static_cast<int>(cols.size());
+    const int nk = bm.modeCount(), rows = 6 + bm.shapeCount(), na = static_cast<int>(cols.size()), ng = na - nk;
     const int skipped = model.rootFromMoments() ? b.inheritedColumns : 0;  // (subtreeCouplings, rootBlock below)
-    projectMassMatrix(bm, b, skipped);
+    if (skipped < ng) projectMassMatrix(bm, b, skipped);  // (on the modal columns: what Mk holds)
     d.cmAccel0 += bodyForce(bm, b, d.l, d.cm, d.orbit.muOverR3);
     const BodySpec& spec = model.spacecraft().bodies[k];
     if (model.environmentActive() && spec.surface.active) {
@@ -311,7 +311,6 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     }
     if (skipped) ownSums(model, k, b);
     // JL^T force: on the modal columns the force's modal rows (on the skipped columns: subtreeCouplings).
-    const int nk = bm.modeCount(), rows = 6 + bm.shapeCount(), ng = na - nk;
     for (int c = skipped; c < ng; ++c) b.JF(c) = b.JL.col(c).template head<6>().dot(b.force.template head<6>());
     if (rows > 6 + nk)  // thermal and deployment rows
       for (int c = skipped; c < ng; ++c)
