@@ -52,15 +52,15 @@ template <class T> struct BodyStateT {
   double length = 0, lengthRate = 0;  // current length of a deploying body and its rate
   Vector3 sun;              // local direction cosines of the sun (Eq. 2.8)
   // Partial velocities are stored on the na columns of Model::activeColumns
-  // of the body (the others are zero); with Model::rootFromMoments, only on the
-  // body's own columns and its parent's (on the columns it inherits the body and its
-  // descendants move as one rigid body: subtreeCouplings in dynamics.cpp), and on the
-  // root columns only B_c's.
+  // of the body (the others are zero); with Model::rootFromMoments, only on its
+  // own columns and on those its parent owns (on the columns its parent inherits
+  // the body and its descendants move as one rigid body: subtreeCouplings in
+  // dynamics.cpp), and on the root columns only B_c's.
   MatrixX<T> JL;            // (6+nz) x na: local partial velocities (V, Omega, zeta_dot)
   int inheritedColumns = 0;  // the first of Model::activeColumns, its parent's (B_c: the root columns)
   Eigen::Matrix<T, 3, Eigen::Dynamic> jointRotation;  // G Theta_p(a) of the joint, parent frame: 3 x n_p
   MatrixX<T> Mk, MJ;        // body mass matrix (local), its columns over zeta alone (body_forces.cpp), and Mk * JL
-  MatrixX<T> MJJ;           // JL^T Mk JL: its upper triangle (MJ, MJJ: but what Mk holds, projectedMass)
+  MatrixX<T> MJJ;           // JL^T Mk JL: its upper triangle (MJ, MJJ: not what Mk holds, projectedMass)
   std::vector<int> massIndex;  // where MJJ's upper triangle (column by column) adds in massExt's upper triangle
   VectorX<T> JF;            // JL^T force
   VectorX<T> force;         // (6+n_k): gravity-gradient force minus velocity-dependent inertia force
