@@ -79,6 +79,7 @@ BodyModel::BodyModel(const BodySpec& spec, bool central, bool thermal, bool stre
   if (fe_.consistent()) rotatedModes_ = consistentIntegrals(fe_, fixed_);
   else formIntegrals();
   if (kind_ == BodyKind::Modal) formModalStiffness();
+  if (!deploying_) zeroRoundOff(fixed_);
   tipShape_ = displacementShape(tipPoint());
   originShape_ = displacementShape(Eigen::Vector3d::Zero());
 
@@ -402,6 +403,33 @@ void BodyModel::formIntegrals() {
   I.modalMass.resize(ns, ns);
   for (int r = 0; r < ns; ++r)
     for (int s = 0; s < ns; ++s) I.modalMass(r, s) = Q(r, s).trace();
+}
+
+namespace {
+// Sets to zero an entry a_rs of a Gram-like matrix (a_rs = ∫ f_r g_s) at most kRoundOff times its
+// Cauchy-Schwarz bound sqrt(a_rr a_ss): what the quadrature leaves of an integral that vanishes.
+constexpr double kRoundOff = 1e-12;
+bool roundOff(double value, double diagonalR, double diagonalS) {
+  return std::abs(value) <= kRoundOff * std::sqrt(std::abs(diagonalR * diagonalS));
+}
+}  // namespace
+
+// The integrals of orthogonal shapes vanish (∫ Phi_r Phi_s^T dm, the modal mass and K off the
+// diagonal of a uniform beam's or plate's modes, or of FE modes), but the quadrature leaves
+// round-off: at most 7e-16 of the Cauchy-Schwarz bound on the 4-mode links of chan_mss, the 7 x 4
+// hub and insat2_fe, whose other entries are above 0.1 of it. Those entries are set to zero, so the
+// couplings (formCouplings) hold only the integrals that do not vanish.
+void BodyModel::zeroRoundOff(ShapeIntegrals& I) const {
+  const int ns = shapeCount();
+  for (int r = 0; r < ns; ++r)
+    for (int s = 0; s < ns; ++s) {
+      Eigen::Matrix3d& q = I.Q[r * ns + s];  // ∫ Phi_r Phi_s^T dm: entry (a, b) bounded by Q_rr(a, a), Q_ss(b, b)
+      for (int b = 0; b < 3; ++b)
+        for (int a = 0; a < 3; ++a)
+          if (roundOff(q(a, b), I.Q[r * ns + r](a, a), I.Q[s * ns + s](b, b))) q(a, b) = 0.0;
+      if (roundOff(I.modalMass(r, s), I.modalMass(r, r), I.modalMass(s, s))) I.modalMass(r, s) = 0.0;
+      if (I.K.size() > 0 && roundOff(I.K(r, s), I.K(r, r), I.K(s, s))) I.K(r, s) = 0.0;
+    }
 }
 
 // A modal body's stiffness k_r = ω_r² m_rr (the file's constrained modes are mass-orthogonal).

@@ -130,6 +130,7 @@ class BodyModel {
   void addModalNodes(const BodySpec& spec);
   void formIntegrals();
   void formModalStiffness();
+  void zeroRoundOff(ShapeIntegrals& I) const;
   void formCouplings(ShapeIntegrals& I) const;
   void updateCouplings(ShapeIntegrals& I) const;
   void formDeploymentMoments();
