@@ -64,8 +64,7 @@ void Plant::setTime(double time) {
 }
 
 void Plant::exitInitialization() {
-  modelStale_ = true;  // build the Model from the final parameters (DESIGN §2)
-  refreshModel();
+  refreshModel();  // the Model of the final parameters (DESIGN §2): rebuilt if one was set (set, restore)
   initialized_ = true;
 }
 
