@@ -12,6 +12,29 @@ namespace orbiflex {
 namespace {
 constexpr int kBeamNodes = 64;   // Gauss points along a beam or plate length
 constexpr int kPlateWidthNodesPerMode = 12;
+
+// An entry a_rs of a Gram matrix (a_rs = ∫ f_r f_s) at most this fraction of its Cauchy-Schwarz bound
+// sqrt(a_rr a_ss) is the quadrature's round-off of an integral that vanishes.
+constexpr double kRoundOff = 1e-12;
+bool roundOff(double value, double diagonalR, double diagonalS) {
+  return std::abs(value) <= kRoundOff * std::sqrt(std::abs(diagonalR * diagonalS));
+}
+// Round-off set to zero in a Gram matrix (modal mass, K or one of its curvature parts) ...
+void zeroGramRoundOff(Eigen::MatrixXd& gram) {
+  for (int s = 0; s < gram.cols(); ++s)
+    for (int r = 0; r < gram.rows(); ++r)
+      if (roundOff(gram(r, s), gram(r, r), gram(s, s))) gram(r, s) = 0.0;
+}
+// ... and entry by entry in the 3 x 3 blocks ∫ Phi_r Phi_s^T dm of ns shapes (row-major (r, s)), entry
+// (a, b) bounded by the (a, a) of (r, r) and the (b, b) of (s, s).
+void zeroGramRoundOff(std::vector<Eigen::Matrix3d>& blocks, int ns) {
+  for (int r = 0; r < ns; ++r)
+    for (int s = 0; s < ns; ++s)
+      for (int b = 0; b < 3; ++b)
+        for (int a = 0; a < 3; ++a)
+          if (roundOff(blocks[r * ns + s](a, b), blocks[r * ns + r](a, a), blocks[s * ns + s](b, b)))
+            blocks[r * ns + s](a, b) = 0.0;
+}
 }  // namespace
 
 void gaussLegendre(int n, std::vector<double>& x, std::vector<double>& w) {
@@ -79,7 +102,7 @@ BodyModel::BodyModel(const BodySpec& spec, bool central, bool thermal, bool stre
   if (fe_.consistent()) rotatedModes_ = consistentIntegrals(fe_, fixed_);
   else formIntegrals();
   if (kind_ == BodyKind::Modal) formModalStiffness();
-  if (!deploying_) zeroRoundOff(fixed_);
+  zeroRoundOff(fixed_);
   tipShape_ = displacementShape(tipPoint());
   originShape_ = displacementShape(Eigen::Vector3d::Zero());
 
@@ -210,6 +233,14 @@ void BodyModel::formDeploymentMoments() {
     for (int r = 0; r < ns; ++r)
       for (int s = 0; s < ns; ++s) mPhiPhi_[r * ns + s] += w * phi.col(r) * phi.col(s).transpose();
   }
+  // Round-off of vanishing integrals (zeroRoundOff): of ∫ Phi_r Phi_s^T and of K's curvature parts; the mixed
+  // part's where K itself (at full length, zeroRoundOff'ed) and the other two parts have none.
+  zeroGramRoundOff(mPhiPhi_, ns);
+  zeroGramRoundOff(Kxx_);
+  zeroGramRoundOff(Kyy_);
+  for (int s = 0; s < n_; ++s)
+    for (int r = 0; r < n_; ++r)
+      if (fixed_.K(r, s) == 0.0 && Kxx_(r, s) == 0.0 && Kyy_(r, s) == 0.0) Kmix_(r, s) = 0.0;
 }
 
 // The deployed part is the body's material over [0, l] at its full-length
@@ -405,31 +436,16 @@ void BodyModel::formIntegrals() {
     for (int s = 0; s < ns; ++s) I.modalMass(r, s) = Q(r, s).trace();
 }
 
-namespace {
-// Sets to zero an entry a_rs of a Gram-like matrix (a_rs = ∫ f_r g_s) at most kRoundOff times its
-// Cauchy-Schwarz bound sqrt(a_rr a_ss): what the quadrature leaves of an integral that vanishes.
-constexpr double kRoundOff = 1e-12;
-bool roundOff(double value, double diagonalR, double diagonalS) {
-  return std::abs(value) <= kRoundOff * std::sqrt(std::abs(diagonalR * diagonalS));
-}
-}  // namespace
-
 // The integrals of orthogonal shapes vanish (∫ Phi_r Phi_s^T dm, the modal mass and K off the
 // diagonal of a uniform beam's or plate's modes, or of FE modes), but the quadrature leaves
 // round-off: at most 7e-16 of the Cauchy-Schwarz bound on the 4-mode links of chan_mss, the 7 x 4
 // hub and insat2_fe, whose other entries are above 0.1 of it. Those entries are set to zero, so the
-// couplings (formCouplings) hold only the integrals that do not vanish.
+// couplings (formCouplings) hold only the integrals that do not vanish; a deploying body's moments
+// likewise (formDeploymentMoments), so that its integrals at full length are these.
 void BodyModel::zeroRoundOff(ShapeIntegrals& I) const {
-  const int ns = shapeCount();
-  for (int r = 0; r < ns; ++r)
-    for (int s = 0; s < ns; ++s) {
-      Eigen::Matrix3d& q = I.Q[r * ns + s];  // ∫ Phi_r Phi_s^T dm: entry (a, b) bounded by Q_rr(a, a), Q_ss(b, b)
-      for (int b = 0; b < 3; ++b)
-        for (int a = 0; a < 3; ++a)
-          if (roundOff(q(a, b), I.Q[r * ns + r](a, a), I.Q[s * ns + s](b, b))) q(a, b) = 0.0;
-      if (roundOff(I.modalMass(r, s), I.modalMass(r, r), I.modalMass(s, s))) I.modalMass(r, s) = 0.0;
-      if (I.K.size() > 0 && roundOff(I.K(r, s), I.K(r, r), I.K(s, s))) I.K(r, s) = 0.0;
-    }
+  zeroGramRoundOff(I.Q, shapeCount());
+  zeroGramRoundOff(I.modalMass);
+  zeroGramRoundOff(I.K);
 }
 
 // A modal body's stiffness k_r = ω_r² m_rr (the file's constrained modes are mass-orthogonal).
