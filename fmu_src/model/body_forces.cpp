@@ -12,16 +12,11 @@ namespace orbiflex {
 // Mk holds its columns over zeta_dot alone, (6 + nz) x nz (it is symmetric: projectMassMatrix
 // reads its rows over (V, Omega) from them, and applies the rigid 6 x 6 block from m, S and N). Of these,
 // ∫Phi and ∫Phi^T Phi are constant unless the body deploys: DataT's constructor writes
-// them (massMatrixConstants), and each evaluation ∫u x Phi.
+// them (massMatrixConstants), and frameKinematics ∫u x Phi with the shape integrals.
 template <class S> void massMatrixConstants(const ShapeIntegrals& I, BodyStateT<S>& b) {
   const int nz = static_cast<int>(I.S1.cols());
   for (int r = 0; r < nz; ++r) b.Mk.template block<3, 1>(0, r) = I.S1.col(r).template cast<S>();
   b.Mk.bottomRightCorner(nz, nz) = I.modalMass.cast<S>();
-}
-
-template <class S> void bodyMassMatrix(const BodyModel& bm, BodyStateT<S>& b) {
-  if (bm.deploying()) massMatrixConstants(b.integrals, b);
-  for (int r = 0; r < bm.shapeCount(); ++r) b.Mk.template block<3, 1>(3, r) = b.uCrossPhi[r];  // ∫ u x Phi_r dm
 }
 
 namespace {
@@ -105,7 +100,7 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
       S1v += zd * I.S1.col(r);
       S1a += za * I.S1.col(r);
       Nv += zd * b.P[r];
-      Hacc += za * b.uCrossPhi[r];
+      Hacc += za * b.Mk.template block<3, 1>(3, r);  // ∫ u x Phi_r dm
     }
     F0 += 2.0 * W.cross(S1v);
     F0 += S1a;
@@ -147,10 +142,8 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
 
 template void massMatrixConstants(const ShapeIntegrals&, BodyState&);
 template void massMatrixConstants(const ShapeIntegrals&, BodyStateT<DualNumber>&);
-template void bodyMassMatrix(const BodyModel&, BodyState&);
 template void projectMassMatrix(const BodyModel&, BodyState&, int);
 template void projectMassMatrix(const BodyModel&, BodyStateT<DualNumber>&, int);
-template void bodyMassMatrix(const BodyModel&, BodyStateT<DualNumber>&);
 template Eigen::Vector3d bodyForce(const BodyModel&, BodyState&, const Eigen::Vector3d&, const Eigen::Vector3d&, double);
 template Vec3<DualNumber> bodyForce(const BodyModel&, BodyStateT<DualNumber>&, const Vec3<DualNumber>&,
                                     const Vec3<DualNumber>&, double);

@@ -9,9 +9,9 @@
 namespace orbiflex {
 
 // The body mass matrix's blocks that depend on the shape integrals alone (DataT's constructor;
-// a deploying body's at every evaluation), and those that depend on the deformation.
+// a deploying body's at every evaluation, frameKinematics, which also writes those that depend
+// on the deformation).
 template <class S> void massMatrixConstants(const ShapeIntegrals& I, BodyStateT<S>& b);
-template <class S> void bodyMassMatrix(const BodyModel& bm, BodyStateT<S>& b);
 // MJ = Mk JL and MJJ = JL^T Mk JL (Kane's projection on the body's active columns), but for the
 // first `skipped` columns (neither MJ nor MJJ's rows and columns on them) and what Mk holds.
 template <class S> void projectMassMatrix(const BodyModel& bm, BodyStateT<S>& b, int skipped);

@@ -30,7 +30,6 @@ template <class S> DataT<S>::DataT(const Model& model)
     const int np = k == 0 ? 0 : model.body(model.joint(k).parent).shapeCount();
     b.jointRotation = Eigen::Matrix<S, 3, Eigen::Dynamic>::Zero(3, np);
     b.P.assign(nz, Mat3<S>::Zero());
-    b.uCrossPhi.assign(nz, Vec3<S>::Zero());
     b.zeta = b.zetaDot = b.zetaAcc0 = VectorX<S>::Zero(nz);
     b.JL = MatrixX<S>::Zero(6 + nz, na);
     if (nk > 0) b.JL.block(6, model.activePosition(k, model.offset(k)), nk, nk).setIdentity();  // eta_dot_k: its own
@@ -40,6 +39,10 @@ template <class S> DataT<S>::DataT(const Model& model)
     }
     if (model.slewColumn(k) >= 0)  // the body turns about its own axis at the slew rate
       b.JL(3 + model.spacecraft().bodies[k].slew.axis, model.activePosition(k, model.slewColumn(k))) = 1.0;
+    if (nz == 0) {  // a rigid body's shape integrals are constant (frameKinematics forms the others')
+      b.S = bm.integrals().S0.cast<S>();
+      b.N = bm.integrals().N0.cast<S>();
+    }
     b.Mk = MatrixX<S>::Zero(6 + nz, nz);
     massMatrixConstants(bm.integrals(), b);
     b.MJ = MatrixX<S>::Zero(6 + nz, na);
@@ -289,7 +292,6 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodyModel& bm = model.body(k);
     BodyStateT<S>& b = d.body[k];
-    if (bm.shapeCount() > 0) bodyMassMatrix(bm, b);  // (a rigid body's Mk is empty)
     // Kane projection on the columns the body's motion depends on.
     const std::vector<int>& cols = model.activeColumns(k);
     const int nk = bm.modeCount(), rows = 6 + bm.shapeCount(), na = static_cast<int>(cols.size()), ng = na - nk;

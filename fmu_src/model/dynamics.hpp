@@ -47,7 +47,6 @@ template <class T> struct BodyStateT {
   Vector3 S;                // local ∫ u dm, u = rho + Phi eta
   Matrix3 N;                // local ∫ u u^T dm
   std::vector<Matrix3> P;   // local ∫ Phi_r u^T dm
-  std::vector<Vector3> uCrossPhi;  // local ∫ u x Phi_r dm = axial(P_r)
   VectorX<T> zeta, zetaDot, zetaAcc0;  // deformation, its rate, its acceleration with q_dd = 0
   ShapeIntegrals integrals;  // current shape integrals of a deploying body
   double length = 0, lengthRate = 0;  // current length of a deploying body and its rate

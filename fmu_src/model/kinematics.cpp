@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "body_forces.hpp"
 #include "rotation.hpp"
 
 namespace orbiflex {
@@ -202,6 +203,8 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       }
     }
     if (model.facesSun(k)) b.sun.noalias() = b.C.transpose() * d.sun;
+    const int nz = bm.shapeCount();
+    if (nz == 0) continue;  // a rigid body: no deformation, and its S = S0 and N = N0 are set in DataT
     for (int r = 0; r < nk; ++r) {
       b.zeta(r) = q(model.configurationOffset(k) + r);
       b.zetaDot(r) = qd(model.offset(k) + r);
@@ -210,8 +213,8 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
     if (bm.deploying()) deploymentRates(model, k, bm, b);
 
     // Deformation-dependent shape integrals, local frame, u = rho + Phi zeta.
-    const int nz = bm.shapeCount();
     const ShapeIntegrals& I = integralsOf(bm, b);
+    if (bm.deploying()) massMatrixConstants(I, b);  // Mk's blocks of the present length
     // P_r = P0_r + sum_s zeta_s Q_rs (over Q's nonzero entries), N = N0 + sum_r zeta_r (P0_r^T + P_r),
     // S = S0 + S1 zeta.
     b.S = I.S0.cast<S>();
@@ -224,7 +227,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       for (const ModeCoupling::Term& t : I.QTerms.of(r)) entry[t.target] += b.zeta(t.source) * t.value;
       b.S += z * I.S1.col(r);
       b.N += z * (I.P0T[r] + P);
-      b.uCrossPhi[r] = axial(P);
+      b.Mk.template block<3, 1>(3, r) = axial(P);  // ∫ u x Phi_r dm: the mass matrix's row over Omega
     }
   }
 }
