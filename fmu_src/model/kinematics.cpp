@@ -163,7 +163,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       }
       const int col = model.slewColumn(k);
       if (col >= 0) R = R * rotAxis(model.spacecraft().bodies[k].slew.axis, d.slewAngle(col - n - 1));
-      const auto Rt = R.transpose();
+      const Matrix3 Rt = R.transpose();  // stored: its products are then sums of its columns
       const Vector3 wx = p.W.cross(xLocal);
       b.W.noalias() = Rt * omega;
       b.A0.noalias() = Rt * (p.A0 + p.alpha0.cross(xLocal) + p.W.cross(wx + 2.0 * jointVelLocal) + jointAccLocal);
