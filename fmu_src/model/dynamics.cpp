@@ -21,6 +21,7 @@ int inheritedCount(const Model& model, int k) {
 template <class S> DataT<S>::DataT(const Model& model)
     : solver(model), solverFlexible(model.coordinateCount() - 3, 4) {
   const int n = model.coordinateCount(), nc = n + model.prescribedCount();
+  auto upper = [nc](int r, int c) { return std::min(r, c) + nc * std::max(r, c); };  // (r, c) in massExt's upper triangle
   body.resize(model.bodyCount());
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodyModel& bm = model.body(k);
@@ -47,7 +48,7 @@ template <class S> DataT<S>::DataT(const Model& model)
     const std::vector<int>& cols = model.activeColumns(k);
     for (int c = 0; c < na; ++c)
       for (int r = 0; r <= c; ++r)
-        b.massIndex.push_back(std::min(cols[r], cols[c]) + nc * std::max(cols[r], cols[c]));
+        b.massIndex.push_back(upper(cols[r], cols[c]));
     b.JF = VectorX<S>::Zero(na);
     b.force = VectorX<S>::Zero(6 + nz);
     b.inheritedColumns = inheritedCount(model, k);
@@ -62,6 +63,16 @@ template <class S> DataT<S>::DataT(const Model& model)
     for (int a = k; a >= 0; a = a == 0 ? -1 : model.joint(a).parent) {
       body[a].subtreeMass += model.body(k).mass();
       body[a].subtreeColumns.insert(body[a].subtreeColumns.end(), cols.begin() + body[k].inheritedColumns, cols.end());
+    }
+  }
+  // Where subtreeCouplings adds, in massExt's upper triangle, on each of the parent's own columns a: the
+  // couplings with the parent's own columns up to a, then with the subtree's columns.
+  for (int k = 1; k < model.bodyCount(); ++k) {
+    const std::vector<int>& cols = model.activeColumns(model.joint(k).parent);
+    const int own = body[model.joint(k).parent].inheritedColumns, na = static_cast<int>(cols.size());
+    for (int a = own; a < na; ++a) {
+      for (int c = own; c <= a; ++c) body[k].couplingIndex.push_back(upper(cols[c], cols[a]));
+      for (int c : body[k].subtreeColumns) body[k].couplingIndex.push_back(upper(c, cols[a]));
     }
   }
   massExt = modalMass = MatrixX<S>::Zero(nc, nc);
@@ -192,6 +203,8 @@ template <class S> void subtreeCouplings(const Model& model, DataT<S>& d) {
     const int own = parent.inheritedColumns, na = static_cast<int>(cols.size());
     if (own == na) continue;
     const Mat3<S> inertia = inertiaOf(b.moments);
+    S* mass = d.massExt.data();
+    const int* index = b.couplingIndex.data();  // (in the order of the loops below)
     for (int a = own; a < na; ++a) {
       const Vector3 w = b.C * b.JL.col(a).template segment<3>(3);
       const Vector3 v = b.C * b.JL.col(a).template head<3>() + b.o.cross(w);
@@ -201,11 +214,9 @@ template <class S> void subtreeCouplings(const Model& model, DataT<S>& d) {
       d.angularColumns.col(cols[a]) += angular;
       for (int c = own; c <= a; ++c) {
         const auto twist = b.parentTwists.col(c - own);
-        d.massExt(std::min(cols[c], cols[a]), std::max(cols[c], cols[a])) +=
-            twist.template head<3>().dot(linear) + twist.template tail<3>().dot(angular);
+        mass[*index++] += twist.template head<3>().dot(linear) + twist.template tail<3>().dot(angular);
       }
-      for (int c : b.subtreeColumns)
-        d.massExt(std::min(c, cols[a]), std::max(c, cols[a])) += v.dot(d.momentum.col(c)) + w.dot(d.angularColumns.col(c));
+      for (int c : b.subtreeColumns) mass[*index++] += v.dot(d.momentum.col(c)) + w.dot(d.angularColumns.col(c));
       d.forceExt(cols[a]) += v.dot(b.resultant) + w.dot(b.torque);
     }
   }

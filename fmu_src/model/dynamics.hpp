@@ -73,6 +73,7 @@ template <class T> struct BodyStateT {
   Matrix3 moments;          // Σ ∫ r r^T dm
   Vector3 resultant, torque;  // of their generalized forces (the rows V, Omega of force), the torque about O_c
   std::vector<int> subtreeColumns;  // the columns they own (the bodies' own columns of Model::activeColumns)
+  std::vector<int> couplingIndex;  // where subtreeCouplings adds their couplings with the parent's own columns
   MatrixX<T> parentTwists;  // 6 x (the parent's own columns): the rigid motion (v at O_c, omega; F_c) on each
 };
 using BodyState = BodyStateT<double>;
