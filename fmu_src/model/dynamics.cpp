@@ -208,7 +208,8 @@ template <class S> void subtreeCouplings(const Model& model, DataT<S>& d) {
     for (int a = own; a < na; ++a) {
       const Vector3 w = b.C * b.JL.col(a).template segment<3>(3);
       const Vector3 v = b.C * b.JL.col(a).template head<3>() + b.o.cross(w);
-      b.parentTwists.col(a - own) << v, w;
+      b.parentTwists.col(a - own).template head<3>() = v;
+      b.parentTwists.col(a - own).template tail<3>() = w;
       const Vector3 linear = b.subtreeMass * v + w.cross(b.first), angular = b.first.cross(v) + inertia * w;
       d.momentum.col(cols[a]) += linear;
       d.angularColumns.col(cols[a]) += angular;
