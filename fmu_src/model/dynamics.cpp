@@ -327,7 +327,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     if (rows > 6 + nk)  // thermal and deployment rows
       for (int c = skipped; c < ng; ++c)
         for (int x = 6 + nk; x < rows; ++x) b.JF(c) += b.JL(x, c) * b.force(x);
-    b.JF.tail(nk) = b.force.segment(6, nk);
+    for (int s = 0; s < nk; ++s) b.JF(ng + s) = b.force(6 + s);
     // deployment_model: thesis_appendage: Eq. (4.6)'s (m'/m) dT/dq_dot per deploying body, with the body's
     // own generalized momenta (J^T M_k J q_dot) and m its deployed mass, so m'/m = l_dot / l.
     const double ownMassRate = thesisAppendageRate(model, k, b);
