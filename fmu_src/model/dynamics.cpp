@@ -258,15 +258,15 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     if (model.environmentActive())
       d.environment = environmentAt(model.spacecraft(), d.orbit, sunInOrbitFrame(model.spacecraft().orbit, d.orbit.theta));
   }
-  d.qdExt.head(n) = qd;
+  std::copy_n(qd.data(), n, d.qdExt.data());  // (vectors copied by std::copy_n: fewer instructions than Eigen's)
   if (model.quaternion()) {  // the speeds are omega itself: E = identity
     d.attitudeMatrix = quaternionMatrix<S>(q.template head<4>());
     d.E.setIdentity();
     d.Edot.setZero();
     d.configurationRate.template head<4>() = quaternionRate<S>(q.template head<4>(), qd.template head<3>());
-    d.configurationRate.tail(n - 3) = qd.tail(n - 3);
+    std::copy_n(qd.data() + 3, n - 3, d.configurationRate.data() + 4);  // the modal rates
   } else {
-    d.configurationRate = qd;
+    std::copy_n(qd.data(), n, d.configurationRate.data());
     const AttitudeTrig<S> trig(q(0), q(1), q(2));
     d.attitudeMatrix = attitudeMatrix(trig);
     d.E = eulerRateMatrix(trig);
@@ -372,7 +372,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   }
 
   // Applied forces: control torques.
-  d.rhs = d.forceExt.head(n);
+  std::copy_n(d.forceExt.data(), n, d.rhs.data());
   d.rhs.noalias() -= d.massExt.topRightCorner(n, np).lazyProduct(d.prescribedAcc);
   const Matrix3& E = d.E;
   d.rhs.template head<3>() += inputs.generalizedTorque + E.transpose() * inputs.bodyTorque;
@@ -396,10 +396,10 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   }
 
   if (!d.solver.compute(d.massExt.topLeftCorner(n, n), d.momentum.leftCols(n), M)) return false;  // tree_solver.hpp
-  d.qdd = d.rhs;
+  std::copy_n(d.rhs.data(), n, d.qdd.data());
   d.solver.solveInPlace(d.qdd);
-  d.qddExt.head(n) = d.qdd;
-  d.qddExt.tail(np) = d.prescribedAcc;
+  std::copy_n(d.qdd.data(), n, d.qddExt.data());
+  std::copy_n(d.prescribedAcc.data(), np, d.qddExt.data() + n);
   d.inputs = inputs;
   d.reducedValid = d.outputsValid = false;
   return finiteValues(d.qdd);
