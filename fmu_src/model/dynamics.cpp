@@ -21,6 +21,7 @@ int inheritedCount(const Model& model, int k) {
 template <class S> DataT<S>::DataT(const Model& model)
     : solver(model), solverFlexible(model.coordinateCount() - 3, 4) {
   const int n = model.coordinateCount(), nc = n + model.prescribedCount();
+  auto upper = [nc](int r, int c) { return std::min(r, c) + nc * std::max(r, c); };  // (r, c) in massExt's upper triangle
   body.resize(model.bodyCount());
   for (int k = 0; k < model.bodyCount(); ++k) {
     const BodyModel& bm = model.body(k);
@@ -50,7 +51,7 @@ template <class S> DataT<S>::DataT(const Model& model)
     const std::vector<int>& cols = model.activeColumns(k);
     for (int c = 0; c < na; ++c)
       for (int r = 0; r <= c; ++r)
-        b.massIndex.push_back(std::min(cols[r], cols[c]) + nc * std::max(cols[r], cols[c]));
+        b.massIndex.push_back(upper(cols[r], cols[c]));
     b.JF = VectorX<S>::Zero(na);
     b.force = VectorX<S>::Zero(6 + nz);
     b.inheritedColumns = inheritedCount(model, k);
@@ -65,6 +66,16 @@ template <class S> DataT<S>::DataT(const Model& model)
     for (int a = k; a >= 0; a = a == 0 ? -1 : model.joint(a).parent) {
       body[a].subtreeMass += model.body(k).mass();
       body[a].subtreeColumns.insert(body[a].subtreeColumns.end(), cols.begin() + body[k].inheritedColumns, cols.end());
+    }
+  }
+  // Where subtreeCouplings adds, in massExt's upper triangle, on each of the parent's own columns a: the
+  // couplings with the parent's own columns up to a, then with the subtree's columns.
+  for (int k = 1; k < model.bodyCount(); ++k) {
+    const std::vector<int>& cols = model.activeColumns(model.joint(k).parent);
+    const int own = body[model.joint(k).parent].inheritedColumns, na = static_cast<int>(cols.size());
+    for (int a = own; a < na; ++a) {
+      for (int c = own; c <= a; ++c) body[k].couplingIndex.push_back(upper(cols[c], cols[a]));
+      for (int c : body[k].subtreeColumns) body[k].couplingIndex.push_back(upper(c, cols[a]));
     }
   }
   massExt = modalMass = MatrixX<S>::Zero(nc, nc);
@@ -195,20 +206,21 @@ template <class S> void subtreeCouplings(const Model& model, DataT<S>& d) {
     const int own = parent.inheritedColumns, na = static_cast<int>(cols.size());
     if (own == na) continue;
     const Mat3<S> inertia = inertiaOf(b.moments);
+    S* mass = d.massExt.data();
+    const int* index = b.couplingIndex.data();  // (in the order of the loops below)
     for (int a = own; a < na; ++a) {
       const Vector3 w = b.C * b.JL.col(a).template segment<3>(3);
       const Vector3 v = b.C * b.JL.col(a).template head<3>() + b.o.cross(w);
-      b.parentTwists.col(a - own) << v, w;
+      b.parentTwists.col(a - own).template head<3>() = v;
+      b.parentTwists.col(a - own).template tail<3>() = w;
       const Vector3 linear = b.subtreeMass * v + w.cross(b.first), angular = b.first.cross(v) + inertia * w;
       d.momentum.col(cols[a]) += linear;
       d.angularColumns.col(cols[a]) += angular;
       for (int c = own; c <= a; ++c) {
         const auto twist = b.parentTwists.col(c - own);
-        d.massExt(std::min(cols[c], cols[a]), std::max(cols[c], cols[a])) +=
-            twist.template head<3>().dot(linear) + twist.template tail<3>().dot(angular);
+        mass[*index++] += twist.template head<3>().dot(linear) + twist.template tail<3>().dot(angular);
       }
-      for (int c : b.subtreeColumns)
-        d.massExt(std::min(c, cols[a]), std::max(c, cols[a])) += v.dot(d.momentum.col(c)) + w.dot(d.angularColumns.col(c));
+      for (int c : b.subtreeColumns) mass[*index++] += v.dot(d.momentum.col(c)) + w.dot(d.angularColumns.col(c));
       d.forceExt(cols[a]) += v.dot(b.resultant) + w.dot(b.torque);
     }
   }
@@ -249,15 +261,15 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     if (model.environmentActive())
       d.environment = environmentAt(model.spacecraft(), d.orbit, sunInOrbitFrame(model.spacecraft().orbit, d.orbit.theta));
   }
-  d.qdExt.head(n) = qd;
+  std::copy_n(qd.data(), n, d.qdExt.data());  // (vectors copied by std::copy_n: fewer instructions than Eigen's)
   if (model.quaternion()) {  // the speeds are omega itself: E = identity
     d.attitudeMatrix = quaternionMatrix<S>(q.template head<4>());
     d.E.setIdentity();
     d.Edot.setZero();
     d.configurationRate.template head<4>() = quaternionRate<S>(q.template head<4>(), qd.template head<3>());
-    d.configurationRate.tail(n - 3) = qd.tail(n - 3);
+    std::copy_n(qd.data() + 3, n - 3, d.configurationRate.data() + 4);  // the modal rates
   } else {
-    d.configurationRate = qd;
+    std::copy_n(qd.data(), n, d.configurationRate.data());
     const AttitudeTrig<S> trig(q(0), q(1), q(2));
     d.attitudeMatrix = attitudeMatrix(trig);
     d.E = eulerRateMatrix(trig);
@@ -317,7 +329,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
     if (rows > 6 + nk)  // thermal and deployment rows
       for (int c = skipped; c < ng; ++c)
         for (int x = 6 + nk; x < rows; ++x) b.JF(c) += b.JL(x, c) * b.force(x);
-    b.JF.tail(nk) = b.force.segment(6, nk);
+    for (int s = 0; s < nk; ++s) b.JF(ng + s) = b.force(6 + s);
     // deployment_model: thesis_appendage: Eq. (4.6)'s (m'/m) dT/dq_dot per deploying body, with the body's
     // own generalized momenta (J^T M_k J q_dot) and m its deployed mass, so m'/m = l_dot / l.
     const double ownMassRate = thesisAppendageRate(model, k, b);
@@ -362,7 +374,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   }
 
   // Applied forces: control torques.
-  d.rhs = d.forceExt.head(n);
+  std::copy_n(d.forceExt.data(), n, d.rhs.data());
   d.rhs.noalias() -= d.massExt.topRightCorner(n, np).lazyProduct(d.prescribedAcc);
   const Matrix3& E = d.E;
   d.rhs.template head<3>() += inputs.generalizedTorque + E.transpose() * inputs.bodyTorque;
@@ -386,10 +398,10 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   }
 
   if (!d.solver.compute(d.massExt.topLeftCorner(n, n), d.momentum.leftCols(n), M)) return false;  // tree_solver.hpp
-  d.qdd = d.rhs;
+  std::copy_n(d.rhs.data(), n, d.qdd.data());
   d.solver.solveInPlace(d.qdd);
-  d.qddExt.head(n) = d.qdd;
-  d.qddExt.tail(np) = d.prescribedAcc;
+  std::copy_n(d.qdd.data(), n, d.qddExt.data());
+  std::copy_n(d.prescribedAcc.data(), np, d.qddExt.data() + n);
   d.inputs = inputs;
   d.reducedValid = d.outputsValid = false;
   return finiteValues(d.qdd);
