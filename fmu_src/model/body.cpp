@@ -438,8 +438,9 @@ void BodyModel::formIntegrals() {
 
 // The integrals of orthogonal shapes vanish (∫ Phi_r Phi_s^T dm, the modal mass and K off the
 // diagonal of a uniform beam's or plate's modes, or of FE modes), but the quadrature leaves
-// round-off: at most 7e-16 of the Cauchy-Schwarz bound on the 4-mode links of chan_mss, the 7 x 4
-// hub and insat2_fe, whose other entries are above 0.1 of it. Those entries are set to zero, so the
+// round-off: at most 1.1e-15 of the Cauchy-Schwarz bound on the shipped configurations, chan_mss
+// with 4 modes, a 7 x 4 hub and the test trees (general, deploying), whose other entries are at least
+// 4.7e-2 of it. Those entries are set to zero, so the
 // couplings (formCouplings) hold only the integrals that do not vanish; a deploying body's moments
 // likewise (formDeploymentMoments), so that its integrals at full length are these.
 void BodyModel::zeroRoundOff(ShapeIntegrals& I) const {
