@@ -18,7 +18,7 @@ namespace orbiflex {
 // pivot passes; the caller checks that the solution is finite).
 class Cholesky {
  public:
-  explicit Cholesky(int n) : L_(Eigen::MatrixXd::Zero(n, n)) {}
+  explicit Cholesky(int n) : L_(Eigen::MatrixXd::Zero(n, n)), inverse_(Eigen::VectorXd::Zero(n)) {}
   template <class A> bool compute(const Eigen::MatrixBase<A>& a) {
     const Eigen::Index n = L_.rows();
     double* l = L_.data();
@@ -36,22 +36,27 @@ class Cholesky {
       }
       if (lj[j] <= 0.0) return false;
       lj[j] = std::sqrt(lj[j]);
-      const double inverse = 1.0 / lj[j];
+      const double inverse = inverse_[j] = 1.0 / lj[j];
       for (Eigen::Index i = j + 1; i < n; ++i) lj[i] *= inverse;
     }
     return true;
   }
-  // X := A^-1 X, column by column: L y = x forward, then L^T x = y backward.
+  // X := A^-1 X, column by column: L y = x forward, then L^T x = y backward (multiplied by the
+  // pivots' inverses: no division in the substitutions' chain of dependent steps).
   template <class X> void solveInPlace(Eigen::MatrixBase<X>& x) const {
     const Eigen::Index n = L_.rows();
     for (Eigen::Index c = 0; c < x.cols(); ++c) {
       double* xc = x.col(c).data();
       for (Eigen::Index j = 0; j < n; ++j) {
-        xc[j] /= L_(j, j);
+        xc[j] *= inverse_[j];
         axpy(n - j - 1, -xc[j], L_.col(j).data() + j + 1, xc + j + 1);
       }
-      for (Eigen::Index j = n - 1; j >= 0; --j)
-        xc[j] = (xc[j] - dot(n - j - 1, L_.col(j).data() + j + 1, xc + j + 1)) / L_(j, j);
+      for (Eigen::Index j = n - 1; j >= 0; --j) {  // the latest x, x[j + 1], subtracted last
+        const double* lj = L_.col(j).data();
+        double value = xc[j];
+        for (Eigen::Index i = n - 1; i > j; --i) value -= lj[i] * xc[i];
+        xc[j] = value * inverse_[j];
+      }
     }
   }
 
@@ -81,12 +86,8 @@ class Cholesky {
   static void axpy(Eigen::Index m, double a, const double* __restrict x, double* __restrict y) {
     for (Eigen::Index i = 0; i < m; ++i) y[i] += a * x[i];
   }
-  static double dot(Eigen::Index m, const double* __restrict x, const double* __restrict y) {
-    double s = 0;
-    for (Eigen::Index i = 0; i < m; ++i) s += x[i] * y[i];
-    return s;
-  }
   Eigen::MatrixXd L_;
+  Eigen::VectorXd inverse_;  // 1 / L(j, j)
 };
 
 // B := X + dX eps for the dual system (A + dA eps)(X + dX eps) = B, with a solver of A's values

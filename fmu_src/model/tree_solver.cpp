@@ -46,7 +46,7 @@ TreeFactor::TreeFactor(const Model& model) : n_(model.coordinateCount()) {
   }
   pays_ = 2.0 * operations < double(n_) * n_ * n_ / 6.0;
   factor_ = Eigen::MatrixXd::Zero(size, size);
-  permuted_ = Eigen::VectorXd::Zero(size);
+  permuted_ = inversePivot_ = Eigen::VectorXd::Zero(size);
 }
 
 bool TreeFactor::factor(const Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>& mass,
@@ -72,7 +72,7 @@ bool TreeFactor::factor(const Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterS
   for (int j = 0; j < size; ++j) {
     double* __restrict column = L + j * ld;
     if (column[j] <= 0) return false;
-    const double pivot = std::sqrt(column[j]), inverse = 1.0 / pivot;
+    const double pivot = std::sqrt(column[j]), inverse = inversePivot_[j] = 1.0 / pivot;
     column[j] = pivot;
     const int rootFirst = std::max(j + 1, nl);
     for (int s = rootFirst; s < size; ++s) column[s] *= inverse;
@@ -96,7 +96,8 @@ bool TreeFactor::factor(const Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterS
   return true;
 }
 
-// K [x; z] = [b; 0]: L y = [b; 0], then L^T [x; z] = y.
+// K [x; z] = [b; 0]: L y = [b; 0], then L^T [x; z] = y (multiplied by the pivots' inverses: no
+// division in the substitutions' chain of dependent steps).
 void TreeFactor::solveInPlace(Eigen::Ref<Eigen::VectorXd> x) const {
   const int size = n_ + 3, nl = leafCount_, ld = static_cast<int>(factor_.outerStride());
   const double* L = factor_.data();
@@ -104,7 +105,7 @@ void TreeFactor::solveInPlace(Eigen::Ref<Eigen::VectorXd> x) const {
   for (int j = 0; j < size; ++j) y[j] = order_[j] < n_ ? x(order_[j]) : 0.0;
   for (int j = 0; j < size; ++j) {
     const double* column = L + j * ld;
-    const double yj = y[j] /= column[j];
+    const double yj = y[j] *= inversePivot_[j];
     if (j < nl)
       for (int p = leafStart_[j]; p < leafStart_[j + 1]; ++p) y[leafRows_[p]] -= column[leafRows_[p]] * yj;
     for (int s = std::max(j + 1, nl); s < size; ++s) y[s] -= column[s] * yj;
@@ -115,7 +116,7 @@ void TreeFactor::solveInPlace(Eigen::Ref<Eigen::VectorXd> x) const {
     if (j < nl)
       for (int p = leafStart_[j]; p < leafStart_[j + 1]; ++p) value -= column[leafRows_[p]] * y[leafRows_[p]];
     for (int s = std::max(j + 1, nl); s < size; ++s) value -= column[s] * y[s];
-    y[j] = value / column[j];
+    y[j] = value * inversePivot_[j];
   }
   for (int j = 0; j < size; ++j)
     if (order_[j] < n_) x(order_[j]) = y[j];

@@ -51,6 +51,7 @@ class TreeFactor {
   int leafCount_;                   // positions [0, leafCount_): the modal coordinates of the bodies but B_c
   std::vector<int> leafStart_, leafRows_;  // leafRows_[leafStart_[j]..leafStart_[j+1]): leaf rows under pivot j
   Eigen::MatrixXd factor_;          // lower triangle, by positions
+  Eigen::VectorXd inversePivot_;    // 1 / factor_(j, j)
   mutable Eigen::VectorXd permuted_;
 };
 
