@@ -12,63 +12,65 @@
 
 namespace orbiflex {
 
-// Cholesky A = L L^T of an n x n matrix (its lower triangle is read), column
-// by column (left-looking, unblocked: these n are small, and each column's
-// update is a contiguous axpy). It fails unless every pivot is positive (a NaN
-// pivot passes; the caller checks that the solution is finite).
-class Cholesky {
+// A = L D L^T of an n x n matrix (its lower triangle is read), L unit lower triangular and D
+// diagonal, held as W = L D (W's diagonal is D), column by column (left-looking, unblocked: these
+// n are small, and each column's update is a contiguous axpy):
+//   W(i, j) = A(i, j) - Σ_{k<j} W(i, k) W(j, k) / d_k  (i >= j),  d_j = W(j, j).
+// The scaling by 1/d_k goes into the multipliers W(j, k) / d_k, one per pair (j, k), rather than
+// into the columns; and no square root: the chain of dependent steps from one pivot to the next is
+// one division, where a Cholesky factor's L L^T has a square root and a division. It fails unless
+// every pivot is positive (a NaN pivot passes; the caller checks that the solution is finite).
+class LdltFactor {
  public:
-  explicit Cholesky(int n) : L_(Eigen::MatrixXd::Zero(n, n)), inverse_(Eigen::VectorXd::Zero(n)) {}
+  explicit LdltFactor(int n) : W_(Eigen::MatrixXd::Zero(n, n)), inverse_(Eigen::VectorXd::Zero(n)) {}
   template <class A> bool compute(const Eigen::MatrixBase<A>& a) {
-    const Eigen::Index n = L_.rows();
-    double* l = L_.data();
+    const Eigen::Index n = W_.rows();
+    double* w = W_.data();
+    const double* inverse = inverse_.data();
     for (Eigen::Index j = 0; j < n; ++j) {
-      double* lj = l + j * n;
-      for (Eigen::Index i = j; i < n; ++i) lj[i] = a(i, j);
-      // L(j:n, j) -= L(j:n, k) L(j, k) over k < j, four columns k at a time, the j mod 4 others in one pass
+      double* wj = w + j * n;
+      for (Eigen::Index i = j; i < n; ++i) wj[i] = a(i, j);
+      // W(j:n, j) -= W(j:n, k) W(j, k) / d_k over k < j, four columns k at a time, the j mod 4 others in one pass
       Eigen::Index k = 0;
-      for (; k + 3 < j; k += 4) subtract4(n - j, l + k * n + j, n, lj + j);
+      for (; k + 3 < j; k += 4) subtract4(n - j, w + k * n + j, n, inverse + k, wj + j);
       switch (j - k) {
-        case 3: subtractEach<3>(n - j, l + k * n + j, n, lj + j); break;
-        case 2: subtractEach<2>(n - j, l + k * n + j, n, lj + j); break;
-        case 1: subtractEach<1>(n - j, l + k * n + j, n, lj + j); break;
+        case 3: subtractEach<3>(n - j, w + k * n + j, n, inverse + k, wj + j); break;
+        case 2: subtractEach<2>(n - j, w + k * n + j, n, inverse + k, wj + j); break;
+        case 1: subtractEach<1>(n - j, w + k * n + j, n, inverse + k, wj + j); break;
         default: break;
       }
-      if (lj[j] <= 0.0) return false;
-      lj[j] = std::sqrt(lj[j]);
-      const double inverse = inverse_[j] = 1.0 / lj[j];
-      for (Eigen::Index i = j + 1; i < n; ++i) lj[i] *= inverse;
+      if (wj[j] <= 0.0) return false;
+      inverse_[j] = 1.0 / wj[j];
     }
     return true;
   }
-  // X := A^-1 X, column by column: L y = x forward, then L^T x = y backward (multiplied by the
-  // pivots' inverses: no division in the substitutions' chain of dependent steps).
+  // X := A^-1 X, column by column: L y = x forward (with L = W D^-1: x_i -= W(i, j) (y_j / d_j)),
+  // then D L^T x = y backward, x_j = (y_j - Σ_{i>j} W(i, j) x_i) / d_j, the latest x, x_{j+1},
+  // subtracted last (multiplied by the pivots' inverses: no division in either chain of dependent steps).
   template <class X> void solveInPlace(Eigen::MatrixBase<X>& x) const {
-    const Eigen::Index n = L_.rows();
+    const Eigen::Index n = W_.rows();
     for (Eigen::Index c = 0; c < x.cols(); ++c) {
       double* xc = x.col(c).data();
-      for (Eigen::Index j = 0; j < n; ++j) {
-        xc[j] *= inverse_[j];
-        axpy(n - j - 1, -xc[j], L_.col(j).data() + j + 1, xc + j + 1);
-      }
-      for (Eigen::Index j = n - 1; j >= 0; --j) {  // the latest x, x[j + 1], subtracted last
-        const double* lj = L_.col(j).data();
+      for (Eigen::Index j = 0; j < n; ++j) axpy(n - j - 1, -xc[j] * inverse_[j], W_.col(j).data() + j + 1, xc + j + 1);
+      for (Eigen::Index j = n - 1; j >= 0; --j) {
+        const double* wj = W_.col(j).data();
         double value = xc[j];
-        for (Eigen::Index i = n - 1; i > j; --i) value -= lj[i] * xc[i];
+        for (Eigen::Index i = n - 1; i > j; --i) value -= wj[i] * xc[i];
         xc[j] = value * inverse_[j];
       }
     }
   }
 
  private:
-  // y -= x_k a_k for each of K consecutive columns x_k of L (stride apart), m elements, each
-  // multiplied by its first element a_k = x_k[0]: K < 4 subtractions in turn, in one pass; subtract4:
-  // four columns at once, their products summed in pairs.
+  // y -= x_k a_k for each of K consecutive columns x_k of W (stride apart), m elements, each
+  // multiplied by a_k = x_k[0] / d_k (inverse[k] = 1 / d_k): K < 4 subtractions in turn, in one pass;
+  // subtract4: four columns at once, their products summed in pairs.
   template <int K>
-  static void subtractEach(Eigen::Index m, const double* __restrict x, Eigen::Index stride, double* __restrict y) {
+  static void subtractEach(Eigen::Index m, const double* __restrict x, Eigen::Index stride,
+                           const double* __restrict inverse, double* __restrict y) {
     const double* __restrict x1 = K > 1 ? x + stride : x;  // (only the K columns are addressed)
     const double* __restrict x2 = K > 2 ? x1 + stride : x;
-    const double a0 = x[0], a1 = x1[0], a2 = x2[0];
+    const double a0 = x[0] * inverse[0], a1 = K > 1 ? x1[0] * inverse[1] : 0.0, a2 = K > 2 ? x2[0] * inverse[2] : 0.0;
     for (Eigen::Index i = 0; i < m; ++i) {
       double v = y[i] - x[i] * a0;
       if constexpr (K > 1) v -= x1[i] * a1;
@@ -76,18 +78,19 @@ class Cholesky {
       y[i] = v;
     }
   }
-  static void subtract4(Eigen::Index m, const double* __restrict x, Eigen::Index stride, double* __restrict y) {
+  static void subtract4(Eigen::Index m, const double* __restrict x, Eigen::Index stride,
+                        const double* __restrict inverse, double* __restrict y) {
     const double* __restrict x1 = x + stride;
     const double* __restrict x2 = x1 + stride;
     const double* __restrict x3 = x2 + stride;
-    const double a0 = x[0], a1 = x1[0], a2 = x2[0], a3 = x3[0];
+    const double a0 = x[0] * inverse[0], a1 = x1[0] * inverse[1], a2 = x2[0] * inverse[2], a3 = x3[0] * inverse[3];
     for (Eigen::Index i = 0; i < m; ++i) y[i] -= (x[i] * a0 + x1[i] * a1) + (x2[i] * a2 + x3[i] * a3);
   }
   static void axpy(Eigen::Index m, double a, const double* __restrict x, double* __restrict y) {
     for (Eigen::Index i = 0; i < m; ++i) y[i] += a * x[i];
   }
-  Eigen::MatrixXd L_;
-  Eigen::VectorXd inverse_;  // 1 / L(j, j)
+  Eigen::MatrixXd W_;        // L D: lower triangle
+  Eigen::VectorXd inverse_;  // 1 / d_j
 };
 
 // B := X + dX eps for the dual system (A + dA eps)(X + dX eps) = B, with a solver of A's values
@@ -111,7 +114,7 @@ template <> class PositiveSolver<double> {
   template <class X> void solveInPlace(Eigen::MatrixBase<X>& x) const { factor_.solveInPlace(x); }
 
  private:
-  Cholesky factor_;
+  LdltFactor factor_;
 };
 
 // For right-hand sides of `cols` columns.
@@ -126,7 +129,7 @@ template <> class PositiveSolver<Dual<double>> {
   template <class X> void solveInPlace(Eigen::MatrixBase<X>& x) { solveTangent(factor_, dA_, x_, dx_, x); }
 
  private:
-  Cholesky factor_;
+  LdltFactor factor_;
   Eigen::MatrixXd dA_, x_, dx_;
 };
 
