@@ -290,8 +290,7 @@ bool evaluate(const Model& model, DataT<S>& d, double t, const Eigen::Ref<const 
   d.l = d.attitudeMatrix.row(1).transpose();  // Eq. (2.39): the local vertical Y_s in F_c
 
   const int nc = static_cast<int>(d.massExt.cols());
-  for (int c = 0; c < nc; ++c)  // the upper triangle, mirrored below
-    std::copy_n(&d.modalMass(0, c), c + 1, &d.massExt(0, c));
+  std::copy_n(d.modalMass.data(), d.modalMass.size(), d.massExt.data());  // (its upper triangle; mirrored below)
   clear(d.momentum);
   if (model.rootFromMoments()) clear(d.angularColumns);
   clear(d.forceExt);
