@@ -35,7 +35,7 @@ namespace orbiflex {
 class TreeFactor {
  public:
   explicit TreeFactor(const Model& model);
-  // Whether the factorization of K needs less than half the operations of a dense Cholesky of M.
+  // Whether the factorization of K needs less than half the operations of a dense one of M.
   bool pays() const { return pays_; }
   // Cholesky of K from M and U (3 x n); false unless every pivot is positive (a NaN pivot
   // passes: the caller checks the solution).
