@@ -20,6 +20,22 @@ template <class S> void massMatrixConstants(const ShapeIntegrals& I, BodyStateT<
 }
 
 namespace {
+// a x b read component by component, in the sums it enters. Eigen's a.cross(b) is a vector stored one
+// component at a time, and the vectorized sums it enters load two components at once: a load the
+// processor cannot forward from the two stores before it, so it waits until they reach the cache.
+// An expression without packet access makes the sums it enters be formed component by component.
+template <class S> struct CrossProduct {
+  const Vec3<S>& a;
+  const Vec3<S>& b;
+  S operator()(Eigen::Index i) const {
+    const int j = (static_cast<int>(i) + 1) % 3, k = (static_cast<int>(i) + 2) % 3;
+    return a(j) * b(k) - a(k) * b(j);
+  }
+};
+template <class S> auto crossOf(const Vec3<S>& a, const Vec3<S>& b) {
+  return Vec3<S>::NullaryExpr(CrossProduct<S>{a, b});
+}
+
 // The rigid rows of Mk times (V, Omega) = x: [m V - S x Omega; S x V + J Omega], each row summed
 // in the order of the columns of the dense block without its zeros.
 template <class S, class Out>
@@ -87,10 +103,11 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   const Vector3 &A0 = b.A0, &al0 = b.alpha0, &W = b.W;
   const double m = bm.mass();
   const Vector3 WS = W.cross(b.S);
-  Vector3 F0 = m * A0 + al0.cross(b.S) + W.cross(WS);
+  Vector3 F0 = m * A0 + crossOf(al0, b.S) + crossOf(W, WS);
   // With J = tr(N) E - N (Eq. 2.36): J alpha0 = tr(N) alpha0 - N alpha0 and Omega x J Omega = -Omega x N Omega.
   const S trN = b.N.trace();
-  Vector3 T0 = b.S.cross(A0) + trN * al0 - b.N * al0 - W.cross(b.N * W);
+  const Vector3 NW = b.N * W;
+  Vector3 T0 = crossOf(b.S, A0) + trN * al0 - b.N * al0 - crossOf(W, NW);
   if (nz > 0) {  // the deformation rates' terms (a rigid body has none)
     // One pass over the shape columns: ∫ Phi zeta_d dm, ∫ Phi zeta_dd0 dm, ∫ (Phi zeta_d) u^T dm, ∫ u x Phi zeta_dd0 dm.
     Vector3 S1v = Vector3::Zero(), S1a = Vector3::Zero(), Hacc = Vector3::Zero();
@@ -102,7 +119,7 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
       Nv += zd * b.P[r];
       Hacc += za * b.Mk.template block<3, 1>(3, r);  // ∫ u x Phi_r dm
     }
-    F0 += 2.0 * W.cross(S1v);
+    F0 += 2.0 * crossOf(W, S1v);
     F0 += S1a;
     T0 += 2.0 * (Nv.trace() * W - Nv * W);
     T0 += Hacc;
@@ -117,7 +134,7 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   const double g = -muOverR3;
   b.force.template head<3>() = g * (m * dG + b.S - 3.0 * lk.dot(b.S) * lk) - F0;
   // axial(G N) = axial(N) - 3 (N^T lk) x lk
-  b.force.template segment<3>(3) = g * (b.S.cross(dG) + axial<S>(b.N) - 3.0 * Nl.cross(lk)) - T0;
+  b.force.template segment<3>(3) = g * (crossOf(b.S, dG) + axial<S>(b.N) - 3.0 * crossOf(Nl, lk)) - T0;
   b.elasticEnergy = 0;
   if (nz == 0) return b.C * F0;
   // Modal rows: gravity minus inertia, S1_r . (g dG - A0) + Z : P_r with
