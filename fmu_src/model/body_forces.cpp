@@ -145,14 +145,14 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   for (int r = 0; r < nz; ++r) {
     // Σ_s zeta_d_s tr([Omega]x Q_sr) = -Omega . Σ_s zeta_d_s axial(Q_sr), over the couplings' nonzero terms;
     // the stiffness and modal-mass rows likewise; the modal damping is diagonal.
-    Vector3 spin = Vector3::Zero();
-    for (const ModeCoupling::Term& t : I.spinTerms.of(r)) spin(t.target) += b.zetaDot(t.source) * t.value;
+    S spin = 0;  // Omega . Σ_s zeta_d_s axial(Q_sr)
+    for (const ModeCoupling::Term& t : I.spinTerms.of(r)) spin += W(t.target) * (b.zetaDot(t.source) * t.value);
     S stiffness = 0, modal = 0;
     for (const ModeCoupling::Term& t : I.KTerms.of(r)) stiffness += t.value * b.zeta(t.source);
     for (const ModeCoupling::Term& t : I.massTerms.of(r)) modal += t.value * b.zetaAcc0(t.source);
     const S damping = r < nk ? I.C(r, r) * b.zetaDot(r) : S(0);
     b.elasticEnergy += 0.5 * b.zeta(r) * stiffness;  // Eq. (2.40): U_e = zeta^T K zeta / 2
-    b.force(6 + r) = I.S1.col(r).dot(Y) + Z.cwiseProduct(b.P[r]).sum() + 2.0 * W.dot(spin) - modal - stiffness - damping;
+    b.force(6 + r) = I.S1.col(r).dot(Y) + Z.cwiseProduct(b.P[r]).sum() + 2.0 * spin - modal - stiffness - damping;
   }
   return b.C * F0;
 }
