@@ -127,6 +127,7 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   // Material entering (or leaving) a deploying body at its root changes its
   // velocity by l_d e_x: the momentum flux rho l_d^2 e_x acts at u = 0.
   if (bm.deploying()) F0(0) += bm.lineDensity() * b.lengthRate * b.lengthRate;
+  const Vector3 cmAccel0 = b.C * F0;  // the body's ∫ a0 dm in F_c, the result
 
   // Gravity gradient with G = E - 3 lk lk^T applied by its dyad.
   const Vector3 lk = b.C.transpose() * l, d = b.C.transpose() * (b.o - cm), Nl = b.N.transpose() * lk;
@@ -136,7 +137,7 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
   // axial(G N) = axial(N) - 3 (N^T lk) x lk
   b.force.template segment<3>(3) = g * (crossOf(b.S, dG) + axial<S>(b.N) - 3.0 * crossOf(Nl, lk)) - T0;
   b.elasticEnergy = 0;
-  if (nz == 0) return b.C * F0;
+  if (nz == 0) return cmAccel0;
   // Modal rows: gravity minus inertia, S1_r . (g dG - A0) + Z : P_r with
   // Z = g G - [alpha0]x - [Omega]x^2 = (g + Omega.Omega) E - 3 g lk lk^T - Omega Omega^T - [alpha0]x.
   const Vector3 Y = g * dG - A0;
@@ -154,7 +155,7 @@ Vec3<S> bodyForce(const BodyModel& bm, BodyStateT<S>& b, const Vec3<S>& l, const
     b.elasticEnergy += 0.5 * b.zeta(r) * stiffness;  // Eq. (2.40): U_e = zeta^T K zeta / 2
     b.force(6 + r) = I.S1.col(r).dot(Y) + Z.cwiseProduct(b.P[r]).sum() + 2.0 * spin - modal - stiffness - damping;
   }
-  return b.C * F0;
+  return cmAccel0;
 }
 
 template void massMatrixConstants(const ShapeIntegrals&, BodyState&);
