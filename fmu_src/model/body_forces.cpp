@@ -24,6 +24,7 @@ namespace {
 // component at a time, and the vectorized sums it enters load two components at once: a load the
 // processor cannot forward from the two stores before it, so it waits until they reach the cache.
 // An expression without packet access makes the sums it enters be formed component by component.
+// It holds a and b by reference: named vectors that outlive the expression.
 template <class S> struct CrossProduct {
   const Vec3<S>& a;
   const Vec3<S>& b;
