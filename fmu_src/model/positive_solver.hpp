@@ -46,17 +46,28 @@ class LdltFactor {
   }
   // X := A^-1 X, column by column: L y = x forward (with L = W D^-1: x_i -= W(i, j) (y_j / d_j)),
   // then D L^T x = y backward, x_j = (y_j - Σ_{i>j} W(i, j) x_i) / d_j, the latest x, x_{j+1},
-  // subtracted last (multiplied by the pivots' inverses: no division in either chain of dependent steps).
+  // subtracted last. The chain of dependent steps runs through registers: each step's next unknown
+  // (y_{j+1} forward, x_{j+1} backward) is carried in one, not stored and loaded back, and it is
+  // multiplied by the pivots' inverses (no division).
   template <class X> void solveInPlace(Eigen::MatrixBase<X>& x) const {
     const Eigen::Index n = W_.rows();
     for (Eigen::Index c = 0; c < x.cols(); ++c) {
       double* xc = x.col(c).data();
-      for (Eigen::Index j = 0; j < n; ++j) axpy(n - j - 1, -xc[j] * inverse_[j], W_.col(j).data() + j + 1, xc + j + 1);
-      for (Eigen::Index j = n - 1; j >= 0; --j) {
+      double y = xc[0];
+      for (Eigen::Index j = 0; j + 1 < n; ++j) {
+        const double* wj = W_.col(j).data();
+        const double z = y * inverse_[j];
+        xc[j] = y;
+        y = xc[j + 1] - wj[j + 1] * z;
+        axpy(n - j - 2, -z, wj + j + 2, xc + j + 2);
+      }
+      double next = y * inverse_[n - 1];
+      xc[n - 1] = next;
+      for (Eigen::Index j = n - 2; j >= 0; --j) {
         const double* wj = W_.col(j).data();
         double value = xc[j];
-        for (Eigen::Index i = n - 1; i > j; --i) value -= wj[i] * xc[i];
-        xc[j] = value * inverse_[j];
+        for (Eigen::Index i = n - 1; i > j + 1; --i) value -= wj[i] * xc[i];
+        next = xc[j] = (value - wj[j + 1] * next) * inverse_[j];
       }
     }
   }
