@@ -12,16 +12,21 @@ namespace {
 // sin and cos of an elastic joint angle. These are small: below 1/32 rad the Taylor
 // series to a^9 and a^8 leave out less than 1e-21 relative and round to within an ulp
 // (1.7e-16 relative at most, the library 1.1e-16) at a fraction of the library's cost;
-// larger angles go to the library.
-void sinCos(double a, double& s, double& c) {
-  if (std::abs(a) >= 0.03125) {
-    s = std::sin(a);
-    c = std::cos(a);
-    return;
-  }
+// larger angles go to the library. (Returned by value: in registers, where references
+// would go through memory when the function is not inlined.)
+struct SineCosine {
+  double s, c;
+};
+SineCosine sineCosine(double a) {
+  if (std::abs(a) >= 0.03125) return {std::sin(a), std::cos(a)};
   const double a2 = a * a;
-  s = a * (1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0 - a2 * (1.0 / 362880.0)))));
-  c = 1.0 - a2 * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0))));
+  return {a * (1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0 - a2 * (1.0 / 362880.0))))),
+          1.0 - a2 * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0))))};
+}
+void sinCos(double a, double& s, double& c) {
+  const SineCosine t = sineCosine(a);
+  s = t.s;
+  c = t.c;
 }
 void sinCos(const DualNumber& a, DualNumber& s, DualNumber& c) {
   double sv, cv;
@@ -86,7 +91,6 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
                      const Eigen::Ref<const VectorX<S>>& qd) {
   using Vector3 = Vec3<S>;
   using Matrix3 = Mat3<S>;
-  using Vector6 = Eigen::Matrix<S, 6, 1>;
   const int n = model.coordinateCount();
   const Matrix3& E = d.E;
   const Vector3 attitudeRate = qd.template head<3>(), omegaRel = E * attitudeRate;
@@ -115,17 +119,22 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       // one pass over the parent's shapes at a (Joint::attachShapes: displacement over turn); with
       // q_dd = 0 only the parent's thermal and deployment shapes accelerate (its modal zetaAcc0 are 0).
       const int nkp = model.body(j.parent).modeCount();
-      Vector6 xth, xthDot = Vector6::Zero(), xthAcc = Vector6::Zero();
-      xth << j.attach, 0.0, 0.0, 0.0;  // (x, th)
+      // (In 3-vectors: the tail of a 6-vector, read across the stores of its halves, would wait for them.)
+      Vector3 xLocal = j.attach, jointVelLocal = Vector3::Zero(), jointAccLocal = Vector3::Zero();
+      Vector3 th = Vector3::Zero(), thd = Vector3::Zero(), thAcc = Vector3::Zero();
       for (int s = 0; s < np; ++s) {
         const auto shape = j.attachShapes.col(s);
-        xth += p.zeta(s) * shape;
-        xthDot += p.zetaDot(s) * shape;
+        const S z = p.zeta(s), zd = p.zetaDot(s);
+        xLocal += z * shape.template head<3>();
+        th += z * shape.template tail<3>();
+        jointVelLocal += zd * shape.template head<3>();
+        thd += zd * shape.template tail<3>();
       }
-      for (int s = nkp; s < np; ++s) xthAcc += p.zetaAcc0(s) * j.attachShapes.col(s);
-      const Vector3 xLocal = xth.template head<3>(), jointVelLocal = xthDot.template head<3>(),
-                    jointAccLocal = xthAcc.template head<3>();
-      const Vector3 th = xth.template tail<3>(), thd = xthDot.template tail<3>(), thAcc = xthAcc.template tail<3>();
+      for (int s = nkp; s < np; ++s) {
+        const auto shape = j.attachShapes.col(s);
+        jointAccLocal += p.zetaAcc0(s) * shape.template head<3>();
+        thAcc += p.zetaAcc0(s) * shape.template tail<3>();
+      }
       // The frame's angular velocity and its acceleration with q_dd = 0 (parent frame): the parent's,
       // and the joint's turn if the parent's shapes turn it (else th = 0, R = R_k).
       Vector3 omega = p.W, omegaAcc0 = p.alpha0;
