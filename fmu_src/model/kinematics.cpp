@@ -153,7 +153,7 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
         turn << cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx,  //
             sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx,     //
             -sy, cy * sx, cy * cx;
-        const Vector3 omegaF = G * thd;
+        const Vector3 omegaF = G.col(0) * thd(0) + G.col(1) * thd(1) + G.col(2) * thd(2);  // G thd by its columns
         // Its rate with q_dd = 0: G's rate times th', gz th_z' x gy th_y' + (gz th_z' + gy th_y') x gx th_x'
         // (a term of an axis the shapes cannot turn about, th' = +0, left out), and G th''.
         const Vector3 wz = G.col(2) * thd(2), wzy = wz + G.col(1) * thd(1);
@@ -221,22 +221,34 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
     thermalAmplitudes(bm, b);
     if (bm.deploying()) deploymentRates(model, k, bm, b);
 
-    // Deformation-dependent shape integrals, local frame, u = rho + Phi zeta.
+    // Deformation-dependent shape integrals, local frame, u = rho + Phi zeta:
+    // P_r = P0_r + sum_s zeta_s Q_rs (over Q's nonzero entries).
     const ShapeIntegrals& I = integralsOf(bm, b);
     if (bm.deploying()) massMatrixConstants(I, b);  // Mk's blocks of the present length
-    // P_r = P0_r + sum_s zeta_s Q_rs (over Q's nonzero entries), N = N0 + sum_r zeta_r (P0_r^T + P_r),
-    // S = S0 + S1 zeta.
-    b.S = I.S0.cast<S>();
-    b.N = I.N0.cast<S>();
     for (int r = 0; r < nz; ++r) {
-      const S z = b.zeta(r);
       Matrix3& P = b.P[r];
       P = I.P0[r].cast<S>();
       S* entry = P.data();
       for (const ModeCoupling::Term& t : I.QTerms.of(r)) entry[t.target] += b.zeta(t.source) * t.value;
+    }
+  }
+  // N = N0 + sum_r zeta_r (P0_r^T + P_r), S = S0 + S1 zeta and the mass matrix's rows ∫ u x Phi_r dm =
+  // axial(P_r), once every body's P_r are formed (read in whole right after its entries were added one
+  // by one, a P_r would wait for those stores).
+  for (int k = 0; k < model.bodyCount(); ++k) {
+    BodyStateT<S>& b = d.body[k];
+    const BodyModel& bm = model.body(k);
+    const int nz = bm.shapeCount();
+    if (nz == 0) continue;
+    const ShapeIntegrals& I = integralsOf(bm, b);
+    b.S = I.S0.cast<S>();
+    b.N = I.N0.cast<S>();
+    for (int r = 0; r < nz; ++r) {
+      const S z = b.zeta(r);
+      const Matrix3& P = b.P[r];
       b.S += z * I.S1.col(r);
       b.N += z * (I.P0T[r] + P);
-      b.Mk.template block<3, 1>(3, r) = axial(P);  // ∫ u x Phi_r dm: the mass matrix's row over Omega
+      b.Mk.template block<3, 1>(3, r) = axial(P);
     }
   }
 }
