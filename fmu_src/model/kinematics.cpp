@@ -146,27 +146,27 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
         if (j.turnsAbout[1]) sinCos(th(1), sy, cy);
         if (j.turnsAbout[2]) sinCos(th(2), sz, cz);
         // Columns of the rate matrix of Rz Ry Rx: omega_F = gx th_x' + gy th_y' + gz th_z' (parent frame),
-        // gx = Rz Ry e_x, gy = Rz e_y, gz = e_z.
-        Matrix3 G;
-        G << cz * cy, -sz, S(0), sz * cy, cz, S(0), -sy, S(0), S(1);
+        // gx = Rz Ry e_x, gy = Rz e_y, gz = e_z; G v summed by these columns.
+        const Vector3 gx(cz * cy, sz * cy, -sy), gy(-sz, cz, S(0)), gz = Vector3::UnitZ();
+        const auto G = [&](const auto& v) -> Vector3 { return gx * v(0) + gy * v(1) + gz * v(2); };  // G v
         Matrix3 turn;  // Rz(th_z) Ry(th_y) Rx(th_x)
         turn << cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx,  //
             sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx,     //
             -sy, cy * sx, cy * cx;
-        const Vector3 omegaF = G.col(0) * thd(0) + G.col(1) * thd(1) + G.col(2) * thd(2);  // G thd by its columns
+        const Vector3 omegaF = G(thd);
         // Its rate with q_dd = 0: G's rate times th', gz th_z' x gy th_y' + (gz th_z' + gy th_y') x gx th_x'
         // (a term of an axis the shapes cannot turn about, th' = +0, left out), and G th''.
-        const Vector3 wz = G.col(2) * thd(2), wzy = wz + G.col(1) * thd(1);
+        const Vector3 wz = gz * thd(2), wzy = wz + gy * thd(1);
         Vector3 omegaFBias = Vector3::Zero();
-        if (j.turnsAbout[2]) omegaFBias = wz.cross(G.col(1) * thd(1));
-        if (j.turnsAbout[0]) omegaFBias += wzy.cross(G.col(0) * thd(0));
-        if (nkp < np) omegaFBias += G * thAcc;  // the parent's thermal and deployment shapes accelerate
+        if (j.turnsAbout[2]) omegaFBias = wz.cross(gy * thd(1));
+        if (j.turnsAbout[0]) omegaFBias += wzy.cross(gx * thd(0));
+        if (nkp < np) omegaFBias += G(thAcc);  // the parent's thermal and deployment shapes accelerate
         omega += omegaF;
         omegaAcc0 = p.alpha0 + p.W.cross(omegaF) + omegaFBias;
         if (j.aligned) R = turn;
         else R.noalias() = turn * j.rigidOrientation.cast<S>();
         // The parent's deformation rates turn the joint at G Theta_p(a) (parent frame).
-        for (int s = 0; s < np; ++s) b.jointRotation.col(s).noalias() = G * j.attachRotation().col(s);
+        for (int s = 0; s < np; ++s) b.jointRotation.col(s) = G(j.attachRotation().col(s));
       } else {
         R = j.rigidOrientation.cast<S>();
       }
