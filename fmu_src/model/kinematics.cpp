@@ -12,16 +12,21 @@ namespace {
 // sin and cos of an elastic joint angle. These are small: below 1/32 rad the Taylor
 // series to a^9 and a^8 leave out less than 1e-21 relative and round to within an ulp
 // (1.7e-16 relative at most, the library 1.1e-16) at a fraction of the library's cost;
-// larger angles go to the library.
-void sinCos(double a, double& s, double& c) {
-  if (std::abs(a) >= 0.03125) {
-    s = std::sin(a);
-    c = std::cos(a);
-    return;
-  }
+// larger angles go to the library. (Returned by value: in registers, where references
+// would go through memory when the function is not inlined.)
+struct SineCosine {
+  double s, c;
+};
+SineCosine sineCosine(double a) {
+  if (std::abs(a) >= 0.03125) return {std::sin(a), std::cos(a)};
   const double a2 = a * a;
-  s = a * (1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0 - a2 * (1.0 / 362880.0)))));
-  c = 1.0 - a2 * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0))));
+  return {a * (1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0 - a2 * (1.0 / 362880.0))))),
+          1.0 - a2 * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0))))};
+}
+void sinCos(double a, double& s, double& c) {
+  const SineCosine t = sineCosine(a);
+  s = t.s;
+  c = t.c;
 }
 void sinCos(const DualNumber& a, DualNumber& s, DualNumber& c) {
   double sv, cv;
@@ -86,7 +91,6 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
                      const Eigen::Ref<const VectorX<S>>& qd) {
   using Vector3 = Vec3<S>;
   using Matrix3 = Mat3<S>;
-  using Vector6 = Eigen::Matrix<S, 6, 1>;
   const int n = model.coordinateCount();
   const Matrix3& E = d.E;
   const Vector3 attitudeRate = qd.template head<3>(), omegaRel = E * attitudeRate;
@@ -115,17 +119,22 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
       // one pass over the parent's shapes at a (Joint::attachShapes: displacement over turn); with
       // q_dd = 0 only the parent's thermal and deployment shapes accelerate (its modal zetaAcc0 are 0).
       const int nkp = model.body(j.parent).modeCount();
-      Vector6 xth, xthDot = Vector6::Zero(), xthAcc = Vector6::Zero();
-      xth << j.attach, 0.0, 0.0, 0.0;  // (x, th)
+      // (In 3-vectors: the tail of a 6-vector, read across the stores of its halves, would wait for them.)
+      Vector3 xLocal = j.attach, jointVelLocal = Vector3::Zero(), jointAccLocal = Vector3::Zero();
+      Vector3 th = Vector3::Zero(), thd = Vector3::Zero(), thAcc = Vector3::Zero();
       for (int s = 0; s < np; ++s) {
         const auto shape = j.attachShapes.col(s);
-        xth += p.zeta(s) * shape;
-        xthDot += p.zetaDot(s) * shape;
+        const S z = p.zeta(s), zd = p.zetaDot(s);
+        xLocal += z * shape.template head<3>();
+        th += z * shape.template tail<3>();
+        jointVelLocal += zd * shape.template head<3>();
+        thd += zd * shape.template tail<3>();
       }
-      for (int s = nkp; s < np; ++s) xthAcc += p.zetaAcc0(s) * j.attachShapes.col(s);
-      const Vector3 xLocal = xth.template head<3>(), jointVelLocal = xthDot.template head<3>(),
-                    jointAccLocal = xthAcc.template head<3>();
-      const Vector3 th = xth.template tail<3>(), thd = xthDot.template tail<3>(), thAcc = xthAcc.template tail<3>();
+      for (int s = nkp; s < np; ++s) {
+        const auto shape = j.attachShapes.col(s);
+        jointAccLocal += p.zetaAcc0(s) * shape.template head<3>();
+        thAcc += p.zetaAcc0(s) * shape.template tail<3>();
+      }
       // The frame's angular velocity and its acceleration with q_dd = 0 (parent frame): the parent's,
       // and the joint's turn if the parent's shapes turn it (else th = 0, R = R_k).
       Vector3 omega = p.W, omegaAcc0 = p.alpha0;
@@ -137,27 +146,27 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
         if (j.turnsAbout[1]) sinCos(th(1), sy, cy);
         if (j.turnsAbout[2]) sinCos(th(2), sz, cz);
         // Columns of the rate matrix of Rz Ry Rx: omega_F = gx th_x' + gy th_y' + gz th_z' (parent frame),
-        // gx = Rz Ry e_x, gy = Rz e_y, gz = e_z.
-        Matrix3 G;
-        G << cz * cy, -sz, S(0), sz * cy, cz, S(0), -sy, S(0), S(1);
+        // gx = Rz Ry e_x, gy = Rz e_y, gz = e_z; G v summed by these columns.
+        const Vector3 gx(cz * cy, sz * cy, -sy), gy(-sz, cz, S(0)), gz = Vector3::UnitZ();
+        const auto G = [&](const auto& v) -> Vector3 { return gx * v(0) + gy * v(1) + gz * v(2); };  // G v
         Matrix3 turn;  // Rz(th_z) Ry(th_y) Rx(th_x)
         turn << cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx,  //
             sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx,     //
             -sy, cy * sx, cy * cx;
-        const Vector3 omegaF = G * thd;
+        const Vector3 omegaF = G(thd);
         // Its rate with q_dd = 0: G's rate times th', gz th_z' x gy th_y' + (gz th_z' + gy th_y') x gx th_x'
         // (a term of an axis the shapes cannot turn about, th' = +0, left out), and G th''.
-        const Vector3 wz = G.col(2) * thd(2), wzy = wz + G.col(1) * thd(1);
+        const Vector3 wz = gz * thd(2), wzy = wz + gy * thd(1);
         Vector3 omegaFBias = Vector3::Zero();
-        if (j.turnsAbout[2]) omegaFBias = wz.cross(G.col(1) * thd(1));
-        if (j.turnsAbout[0]) omegaFBias += wzy.cross(G.col(0) * thd(0));
-        if (nkp < np) omegaFBias += G * thAcc;  // the parent's thermal and deployment shapes accelerate
+        if (j.turnsAbout[2]) omegaFBias = wz.cross(gy * thd(1));
+        if (j.turnsAbout[0]) omegaFBias += wzy.cross(gx * thd(0));
+        if (nkp < np) omegaFBias += G(thAcc);  // the parent's thermal and deployment shapes accelerate
         omega += omegaF;
         omegaAcc0 = p.alpha0 + p.W.cross(omegaF) + omegaFBias;
         if (j.aligned) R = turn;
         else R.noalias() = turn * j.rigidOrientation.cast<S>();
         // The parent's deformation rates turn the joint at G Theta_p(a) (parent frame).
-        for (int s = 0; s < np; ++s) b.jointRotation.col(s).noalias() = G * j.attachRotation().col(s);
+        for (int s = 0; s < np; ++s) b.jointRotation.col(s) = G(j.attachRotation().col(s));
       } else {
         R = j.rigidOrientation.cast<S>();
       }
@@ -212,22 +221,34 @@ void frameKinematics(const Model& model, DataT<S>& d, const Eigen::Ref<const Vec
     thermalAmplitudes(bm, b);
     if (bm.deploying()) deploymentRates(model, k, bm, b);
 
-    // Deformation-dependent shape integrals, local frame, u = rho + Phi zeta.
+    // Deformation-dependent shape integrals, local frame, u = rho + Phi zeta:
+    // P_r = P0_r + sum_s zeta_s Q_rs (over Q's nonzero entries).
     const ShapeIntegrals& I = integralsOf(bm, b);
     if (bm.deploying()) massMatrixConstants(I, b);  // Mk's blocks of the present length
-    // P_r = P0_r + sum_s zeta_s Q_rs (over Q's nonzero entries), N = N0 + sum_r zeta_r (P0_r^T + P_r),
-    // S = S0 + S1 zeta.
-    b.S = I.S0.cast<S>();
-    b.N = I.N0.cast<S>();
     for (int r = 0; r < nz; ++r) {
-      const S z = b.zeta(r);
       Matrix3& P = b.P[r];
       P = I.P0[r].cast<S>();
       S* entry = P.data();
       for (const ModeCoupling::Term& t : I.QTerms.of(r)) entry[t.target] += b.zeta(t.source) * t.value;
+    }
+  }
+  // N = N0 + sum_r zeta_r (P0_r^T + P_r), S = S0 + S1 zeta and the mass matrix's rows ∫ u x Phi_r dm =
+  // axial(P_r), once every body's P_r are formed (read in whole right after its entries were added one
+  // by one, a P_r would wait for those stores).
+  for (int k = 0; k < model.bodyCount(); ++k) {
+    BodyStateT<S>& b = d.body[k];
+    const BodyModel& bm = model.body(k);
+    const int nz = bm.shapeCount();
+    if (nz == 0) continue;
+    const ShapeIntegrals& I = integralsOf(bm, b);
+    b.S = I.S0.cast<S>();
+    b.N = I.N0.cast<S>();
+    for (int r = 0; r < nz; ++r) {
+      const S z = b.zeta(r);
+      const Matrix3& P = b.P[r];
       b.S += z * I.S1.col(r);
       b.N += z * (I.P0T[r] + P);
-      b.Mk.template block<3, 1>(3, r) = axial(P);  // ∫ u x Phi_r dm: the mass matrix's row over Omega
+      b.Mk.template block<3, 1>(3, r) = axial(P);
     }
   }
 }
