@@ -7,6 +7,7 @@
 #pragma once
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 
 #include "dual.hpp"
 
@@ -19,7 +20,10 @@ namespace orbiflex {
 // The scaling by 1/d_k goes into the multipliers W(j, k) / d_k, one per pair (j, k), rather than
 // into the columns; and no square root: the chain of dependent steps from one pivot to the next is
 // one division, where a Cholesky factor's L L^T has a square root and a division. It fails unless
-// every pivot is positive (a NaN pivot passes; the caller checks that the solution is finite).
+// every pivot keeps a significant part of its diagonal entry, d_j > n eps A(j, j): a smaller one is
+// round-off of a singular matrix (at the Euler-angle singularity, roll = 90 deg, ng_satellite's yaw
+// pivot is 1.5e-16 of its entry, 4.8e-8 at 1e-4 rad from it), whose sign is chance. (A NaN pivot
+// passes; the caller checks that the solution is finite.)
 class LdltFactor {
  public:
   explicit LdltFactor(int n) : W_(Eigen::MatrixXd::Zero(n, n)), inverse_(Eigen::VectorXd::Zero(n)) {}
@@ -27,9 +31,11 @@ class LdltFactor {
     const Eigen::Index n = W_.rows();
     double* w = W_.data();
     const double* inverse = inverse_.data();
+    const double significance = n * std::numeric_limits<double>::epsilon();
     for (Eigen::Index j = 0; j < n; ++j) {
       double* wj = w + j * n;
       for (Eigen::Index i = j; i < n; ++i) wj[i] = a(i, j);
+      const double diagonal = wj[j];
       // W(j:n, j) -= W(j:n, k) W(j, k) / d_k over k < j, four columns k at a time, the j mod 4 others in one pass
       Eigen::Index k = 0;
       for (; k + 3 < j; k += 4) subtract4(n - j, w + k * n + j, n, inverse + k, wj + j);
@@ -39,7 +45,7 @@ class LdltFactor {
         case 1: subtractEach<1>(n - j, w + k * n + j, n, inverse + k, wj + j); break;
         default: break;
       }
-      if (wj[j] <= 0.0) return false;
+      if (wj[j] <= significance * diagonal) return false;
       inverse_[j] = 1.0 / wj[j];
     }
     return true;
