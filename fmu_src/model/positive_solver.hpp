@@ -57,6 +57,7 @@ class LdltFactor {
   // multiplied by the pivots' inverses (no division).
   template <class X> void solveInPlace(Eigen::MatrixBase<X>& x) const {
     const Eigen::Index n = W_.rows();
+    if (n == 0) return;  // (the steps below start from x_0)
     for (Eigen::Index c = 0; c < x.cols(); ++c) {
       double* xc = x.col(c).data();
       double y = xc[0];
