@@ -13,6 +13,14 @@
 
 namespace orbiflex {
 
+// Whether a pivot of the factorization of an n x n symmetric matrix is significant: it exceeds n eps
+// times its diagonal entry. A smaller one is round-off of a singular matrix, whose sign is chance (at
+// the Euler-angle singularity, roll = 90 deg, ng_satellite's yaw pivot is 1.5e-16 of its entry, 4.8e-8
+// at 1e-4 rad from it). A NaN pivot passes: the callers check that the solution is finite.
+inline bool significantPivot(double pivot, double diagonal, Eigen::Index n) {
+  return !(pivot <= n * std::numeric_limits<double>::epsilon() * diagonal);
+}
+
 // A = L D L^T of an n x n matrix (its lower triangle is read), L unit lower triangular and D
 // diagonal, held as W = L D (W's diagonal is D), column by column (left-looking, unblocked: these
 // n are small, and each column's update is a contiguous axpy):
@@ -20,10 +28,7 @@ namespace orbiflex {
 // The scaling by 1/d_k goes into the multipliers W(j, k) / d_k, one per pair (j, k), rather than
 // into the columns; and no square root: the chain of dependent steps from one pivot to the next is
 // one division, where a Cholesky factor's L L^T has a square root and a division. It fails unless
-// every pivot keeps a significant part of its diagonal entry, d_j > n eps A(j, j): a smaller one is
-// round-off of a singular matrix (at the Euler-angle singularity, roll = 90 deg, ng_satellite's yaw
-// pivot is 1.5e-16 of its entry, 4.8e-8 at 1e-4 rad from it), whose sign is chance. (A NaN pivot
-// passes; the caller checks that the solution is finite.)
+// every pivot d_j is significant (significantPivot).
 class LdltFactor {
  public:
   explicit LdltFactor(int n) : W_(Eigen::MatrixXd::Zero(n, n)), inverse_(Eigen::VectorXd::Zero(n)) {}
@@ -31,7 +36,6 @@ class LdltFactor {
     const Eigen::Index n = W_.rows();
     double* w = W_.data();
     const double* inverse = inverse_.data();
-    const double significance = n * std::numeric_limits<double>::epsilon();
     for (Eigen::Index j = 0; j < n; ++j) {
       double* wj = w + j * n;
       for (Eigen::Index i = j; i < n; ++i) wj[i] = a(i, j);
@@ -45,7 +49,7 @@ class LdltFactor {
         case 1: subtractEach<1>(n - j, w + k * n + j, n, inverse + k, wj + j); break;
         default: break;
       }
-      if (wj[j] <= significance * diagonal) return false;
+      if (!significantPivot(wj[j], diagonal, n)) return false;
       inverse_[j] = 1.0 / wj[j];
     }
     return true;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <set>
 
 namespace orbiflex {
@@ -47,7 +46,7 @@ TreeFactor::TreeFactor(const Model& model) : n_(model.coordinateCount()) {
   }
   pays_ = 2.0 * operations < double(n_) * n_ * n_ / 6.0;
   factor_ = Eigen::MatrixXd::Zero(size, size);
-  permuted_ = inversePivot_ = diagonal_ = Eigen::VectorXd::Zero(size);
+  permuted_ = inversePivot_ = Eigen::VectorXd::Zero(size);
 }
 
 bool TreeFactor::factor(const Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>& mass,
@@ -59,22 +58,21 @@ bool TreeFactor::factor(const Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterS
   for (int j = 0; j < n_; ++j) {
     double* __restrict column = L + j * ld;
     const int c = order_[j];
-    column[j] = diagonal_[j] = a(c, c);
+    column[j] = a(c, c);
     if (j < nl)
       for (int p = leafStart_[j]; p < leafStart_[j + 1]; ++p) column[leafRows_[p]] = a(order_[leafRows_[p]], c);
     for (int p = std::max(j + 1, nl); p < n_; ++p) column[p] = a(order_[p], c);
     for (int r = 0; r < 3; ++r) column[n_ + r] = u(r, c);
   }
   for (int j = n_; j < size; ++j) {  // m E
-    L[j * ld + j] = diagonal_[j] = totalMass;
+    L[j * ld + j] = totalMass;
     for (int p = j + 1; p < size; ++p) L[j * ld + p] = 0.0;
   }
-  // Right-looking Cholesky: a leaf pivot on its leaf pattern, then densely on the root block. A pivot
-  // must keep a significant part of its diagonal entry (as LdltFactor's, positive_solver.hpp).
-  const double significance = size * std::numeric_limits<double>::epsilon();
+  // Right-looking Cholesky: a leaf pivot on its leaf pattern, then densely on the root block; each pivot
+  // (squared) significant against its diagonal entry of K (significantPivot, positive_solver.hpp).
   for (int j = 0; j < size; ++j) {
     double* __restrict column = L + j * ld;
-    if (column[j] <= significance * diagonal_[j]) return false;
+    if (!significantPivot(column[j], j < n_ ? a(order_[j], order_[j]) : totalMass, size)) return false;
     const double pivot = std::sqrt(column[j]), inverse = inversePivot_[j] = 1.0 / pivot;
     column[j] = pivot;
     const int rootFirst = std::max(j + 1, nl);

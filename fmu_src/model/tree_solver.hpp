@@ -37,8 +37,8 @@ class TreeFactor {
   explicit TreeFactor(const Model& model);
   // Whether the factorization of K needs less than half the operations of a dense one of M.
   bool pays() const { return pays_; }
-  // Cholesky of K from M and U (3 x n); false unless every pivot (squared) exceeds (n + 3) eps times
-  // its diagonal entry of K, as LdltFactor's (a NaN pivot passes: the caller checks the solution).
+  // Cholesky of K from M and U (3 x n); false unless every pivot (squared) is significant against its
+  // diagonal entry of K (significantPivot: a NaN pivot passes, the caller checks the solution).
   bool factor(const Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>& mass,
               const Eigen::Ref<const Eigen::Matrix3Xd>& u, double totalMass);
   // M x = b in place (K [x; z] = [b; 0]).
@@ -52,7 +52,6 @@ class TreeFactor {
   std::vector<int> leafStart_, leafRows_;  // leafRows_[leafStart_[j]..leafStart_[j+1]): leaf rows under pivot j
   Eigen::MatrixXd factor_;          // lower triangle, by positions
   Eigen::VectorXd inversePivot_;    // 1 / factor_(j, j)
-  Eigen::VectorXd diagonal_;        // K's diagonal, by positions
   mutable Eigen::VectorXd permuted_;
 };
 
